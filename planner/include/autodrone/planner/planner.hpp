@@ -1,0 +1,116 @@
+#pragma once
+// Shortest obstacle-free path for a point drone on an occupancy grid
+// (Jana & Jana, "AutoDrone", section "Destination to Base-Station Shortest Path").
+//
+// Build once per map (slow, reusable), then query many times (fast). A query
+// never throws: its result carries a status and a reason.
+//
+// Semantics (all methods): the drone is a point that may fly anywhere in the
+// closed free cells. It may run along an edge of a blocked cell whose other side
+// is free and may pass through a vertex where blocked cells touch only
+// diagonally (the "squeeze"; PlannerDef::allow_squeeze = false forbids it). It
+// never enters a blocked cell, never runs along an edge shared by two blocked
+// cells, never leaves the map (outside the map counts as blocked).
+
+#include "autodrone/planner/grid.hpp"
+
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+namespace autodrone::planner {
+
+enum class Method {
+  paper,  ///< the paper's obstacle graph, four visibility cases, rotating sweep, Dijkstra
+  fast,   ///< sparse (tangent) visibility graph over convex corners, built lazily, A*
+};
+
+enum class Status {
+  found,             ///< a shortest path was found
+  unreachable,       ///< both endpoints valid, no obstacle-free path joins them
+  invalid_endpoint,  ///< an endpoint lies inside an obstacle or outside the map (see reason)
+};
+
+/// Name of a status as used in JSON ("found", "unreachable", "invalid_endpoint").
+const char* to_string(Status s);
+/// Name of a method ("paper", "fast").
+const char* to_string(Method m);
+
+/// How a planner is built. Defaults give the paper's semantics with the fast method.
+struct PlannerDef {
+  Method method = Method::fast;
+  bool allow_squeeze = true;  ///< may pass where blocked cells touch only at a corner
+  double clearance_m = 0.0;   ///< keep at least this far (metres, >= 0) from every obstacle
+};
+
+/// Result of one query. Lengths in metres, headings in degrees counter-clockwise
+/// from +x in [0, 360), times in microseconds.
+struct PlanResult {
+  Status status = Status::unreachable;
+  std::string reason;             ///< why, for anything but found
+  double length = 0.0;            ///< path length, metres (0 unless found)
+  std::vector<Vec2> waypoints;    ///< S, the deflection points, D (metres)
+  std::vector<double> headings_deg;  ///< heading of each leg (waypoints.size() - 1 of them)
+  std::size_t vertices = 0;       ///< vertices of the graph searched (incl. S and D)
+  std::size_t edges = 0;          ///< visibility edges built so far (fast: lazily)
+  std::size_t expanded = 0;       ///< nodes expanded by the search
+  double build_us = 0.0;          ///< time spent building map data, incl. this query's share
+  double query_us = 0.0;          ///< time of this query
+  bool found() const { return status == Status::found; }
+};
+
+/// A cell whose occupancy changed (a slowly moving obstacle moved).
+struct CellChange {
+  Cell cell;
+  bool blocked = false;
+  double height_m = 1e9;
+};
+
+class PlannerImpl;  // method-specific engine
+
+/// A planner for one map. Not thread-safe: use one per thread (they are cheap to
+/// copy-construct from the same Grid).
+class Planner {
+ public:
+  /// Builds the planner's map data for `grid` (copied; inflated by the clearance).
+  /// Throws MapError if def.clearance_m is negative or not finite.
+  Planner(const Grid& grid, PlannerDef def = {});
+  ~Planner();
+  Planner(Planner&&) noexcept;
+  Planner& operator=(Planner&&) noexcept;
+
+  /// Shortest obstacle-free path from `from` to `to` (metres, world frame).
+  PlanResult plan(const Vec2& from, const Vec2& to);
+
+  /// Applies changed cells (given on the original, un-inflated map) and updates
+  /// the map data incrementally; returns the time taken in microseconds.
+  double update(std::span<const CellChange> changes);
+
+  /// Builds all lazily built data now (fast method: every corner's visibility);
+  /// returns the time taken in microseconds.
+  double warm_up();
+
+  /// The grid as given (before clearance inflation).
+  const Grid& grid() const;
+  /// The grid the search runs on (after clearance inflation).
+  const Grid& search_grid() const;
+  const PlannerDef& def() const { return def_; }
+  /// Time spent building map data at construction, microseconds.
+  double build_us() const { return build_us_; }
+
+ private:
+  PlannerDef def_;
+  double build_us_ = 0.0;
+  std::unique_ptr<PlannerImpl> impl_;
+};
+
+/// Checks that the polyline `path` (metres) stays in the closed free cells of
+/// `grid` under the given squeeze rule; on failure `why` (if given) says where.
+bool path_is_free(const Grid& grid, std::span<const Vec2> path, bool allow_squeeze, std::string* why = nullptr);
+
+/// Heading of the leg a -> b, degrees counter-clockwise from +x in [0, 360).
+double heading_deg(const Vec2& a, const Vec2& b);
+
+}  // namespace autodrone::planner

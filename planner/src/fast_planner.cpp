@@ -1,0 +1,213 @@
+// Fast method: a sparse visibility graph (the tangent visibility graph of Oh &
+// Leong's SVG) whose nodes are the convex corners of the obstacles and, when the
+// squeeze is allowed, the points where obstacles touch diagonally. An edge joins
+// two nodes that see each other and whose line is tangent to the obstacles at
+// both ends; no shortest path uses any other edge, because a taut string bends
+// only around a convex corner it touches. Each node's edges are computed the
+// first time a search expands it (a visibility scan) and cached, so building a
+// map costs one pass over its cells and queries share the work. A* with the
+// Euclidean heuristic searches the graph; S and D join it through scans of
+// their own.
+#include "planner_impl.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace autodrone::planner {
+namespace {
+
+using detail::Pt;
+
+class FastPlanner final : public PlannerImpl {
+ public:
+  FastPlanner(const Grid& grid, bool allow_squeeze) : occ_(grid, allow_squeeze) {
+    const int W = occ_.width(), H = occ_.height();
+    node_at_.assign(static_cast<std::size_t>(W + 1) * static_cast<std::size_t>(H + 1), -1);
+    nodes_.lines.resize(static_cast<std::size_t>(H) + 1);
+    for (int Y = 0; Y <= H; ++Y)
+      for (int X = 0; X <= W; ++X)
+        if (is_node(X, Y)) add_node(X, Y);
+  }
+
+  const detail::Occupancy& occupancy() const override { return occ_; }
+
+  double warm_up() override {
+    auto t0 = std::chrono::steady_clock::now();
+    for (std::uint32_t id = 0; id < pos_.size(); ++id)
+      if (alive_[id] && !done_[id]) expand_edges(id);
+    return detail::elapsed_us(t0);
+  }
+
+  void changed(const Grid& grid, int x0, int y0, int x1, int y1) override {
+    occ_.refresh(grid, y0, y1);
+    const int W = occ_.width(), H = occ_.height();
+    // Lattice points around the changed cells may change class.
+    for (int Y = std::max(0, y0); Y <= std::min(H, y1 + 1); ++Y)
+      for (int X = std::max(0, x0); X <= std::min(W, x1 + 1); ++X) {
+        std::int32_t& id = node_at_[lattice(X, Y)];
+        const bool want = is_node(X, Y);
+        if (want && id < 0) {
+          add_node(X, Y);
+        } else if (!want && id >= 0) {
+          auto& line = nodes_.lines[static_cast<std::size_t>(Y)];
+          line.erase(std::find_if(line.begin(), line.end(), [&](auto& n) { return n.second == static_cast<std::uint32_t>(id); }));
+          alive_[static_cast<std::size_t>(id)] = 0;
+          --live_nodes_;
+          drop_edges(static_cast<std::uint32_t>(id));
+          id = -1;
+        }
+      }
+    // Every cached scan that looked at the changed area is stale.
+    for (std::uint32_t id = 0; id < pos_.size(); ++id) {
+      if (!done_[id]) continue;
+      const detail::ScanBox& b = box_[id];
+      if (b.x1 < x0 || b.x0 > x1 + 1 || b.y1 < y0 || b.y0 > y1 + 1) continue;
+      drop_edges(id);
+    }
+  }
+
+  void plan(Pt s, Pt d, PlanResult& out) override {
+    const std::size_t n = pos_.size();
+    const std::uint32_t S = static_cast<std::uint32_t>(n), D = S + 1;
+    if (g_.size() < n + 2) {
+      g_.resize(n + 2);
+      parent_.resize(n + 2);
+      stamp_.resize(n + 2, 0);
+      closed_.resize(n + 2, 0);
+      to_goal_.resize(n + 2);
+      goal_stamp_.resize(n + 2, 0);
+    }
+    ++query_;
+    out.vertices = live_nodes_ + 2;
+    out.expanded = 0;
+    if (segment_free(occ_, s, d)) {
+      out.status = Status::found;
+      out.waypoints = {Vec2(s.x, s.y), Vec2(d.x, d.y)};
+      out.edges = edge_count_;
+      return;
+    }
+    // Nodes that see D (and are tangent there): the last leg of any path.
+    detail::scan_visible(occ_, nodes_, d, [&](std::uint32_t v, int X, int Y) {
+      if (!tangent(v, d.x - X, d.y - Y)) return;
+      to_goal_[v] = detail::dist({double(X), double(Y)}, d);
+      goal_stamp_[v] = query_;
+    });
+    heap_.clear();
+    auto relax = [&](std::uint32_t v, double gv, std::uint32_t from, Pt pv) {
+      if (stamp_[v] == query_ && (closed_[v] == query_ || g_[v] <= gv)) return;
+      stamp_[v] = query_;
+      g_[v] = gv;
+      parent_[v] = from;
+      heap_.push(gv + detail::dist(pv, d), v);
+    };
+    stamp_[S] = query_;
+    g_[S] = 0;
+    closed_[S] = query_;
+    detail::scan_visible(occ_, nodes_, s, [&](std::uint32_t v, int X, int Y) {
+      if (!tangent(v, X - s.x, Y - s.y)) return;
+      Pt pv{double(X), double(Y)};
+      relax(v, detail::dist(s, pv), S, pv);
+    });
+    bool reached = false;
+    while (!heap_.empty()) {
+      auto [f, u] = heap_.pop();
+      if (closed_[u] == query_) continue;
+      closed_[u] = query_;
+      if (u == D) { reached = true; break; }
+      ++out.expanded;
+      const Pt pu = pos_[u];
+      if (goal_stamp_[u] == query_) relax(D, g_[u] + to_goal_[u], u, d);
+      if (!done_[u]) expand_edges(u);
+      for (std::uint32_t v : edges_[u]) {
+        if (closed_[v] == query_) continue;
+        const Pt pv = pos_[v];
+        relax(v, g_[u] + detail::dist(pu, pv), u, pv);
+      }
+    }
+    out.edges = edge_count_;
+    if (!reached) {
+      out.status = Status::unreachable;
+      out.reason = "no obstacle-free path joins the endpoints";
+      return;
+    }
+    out.status = Status::found;
+    std::vector<Pt> rev;
+    for (std::uint32_t v = D; v != S; v = parent_[v]) rev.push_back(v == D ? d : pos_[v]);
+    rev.push_back(s);
+    out.waypoints.clear();
+    for (auto it = rev.rbegin(); it != rev.rend(); ++it) out.waypoints.emplace_back(it->x, it->y);
+  }
+
+ private:
+  std::size_t lattice(int X, int Y) const {
+    return static_cast<std::size_t>(Y) * static_cast<std::size_t>(occ_.width() + 1) + static_cast<std::size_t>(X);
+  }
+  // A convex corner (one of the four cells blocked) or, with the squeeze, a pinch.
+  bool is_node(int X, int Y) const {
+    const std::uint8_t m = occ_.quad_mask(X, Y);
+    if (m == detail::kQ0 || m == detail::kQ1 || m == detail::kQ2 || m == detail::kQ3) return true;
+    return occ_.allow_squeeze() && occ_.is_pinch(X, Y);
+  }
+  void add_node(int X, int Y) {
+    const auto id = static_cast<std::uint32_t>(pos_.size());
+    pos_.push_back({double(X), double(Y)});
+    quad_.push_back(occ_.quad_mask(X, Y));
+    alive_.push_back(1);
+    done_.push_back(0);
+    box_.push_back({});
+    edges_.emplace_back();
+    node_at_[lattice(X, Y)] = static_cast<std::int32_t>(id);
+    auto& line = nodes_.lines[static_cast<std::size_t>(Y)];
+    line.insert(std::upper_bound(line.begin(), line.end(), std::make_pair(X, id)), {X, id});
+    ++live_nodes_;
+  }
+  void drop_edges(std::uint32_t id) {
+    if (!done_[id]) return;
+    edge_count_ -= edges_[id].size();
+    edges_[id].clear();
+    edges_[id].shrink_to_fit();
+    done_[id] = 0;
+  }
+  // The line through node v with direction (dx, dy) is tangent to the blocked
+  // cells at v: it enters none of them near v.
+  bool tangent(std::uint32_t v, double dx, double dy) const {
+    const std::uint8_t m = quad_[v];
+    const double p = dx * dy;
+    if ((m & (detail::kQ0 | detail::kQ2)) && p > 0) return false;
+    if ((m & (detail::kQ1 | detail::kQ3)) && p < 0) return false;
+    return true;
+  }
+  void expand_edges(std::uint32_t u) {
+    const Pt pu = pos_[u];
+    auto& out = edges_[u];
+    box_[u] = detail::scan_visible(occ_, nodes_, pu, [&](std::uint32_t v, int X, int Y) {
+      const double dx = X - pu.x, dy = Y - pu.y;
+      if (tangent(u, dx, dy) && tangent(v, dx, dy)) out.push_back(v);
+    });
+    done_[u] = 1;
+    edge_count_ += out.size();
+  }
+
+  detail::Occupancy occ_;
+  detail::LineNodes nodes_;
+  std::vector<std::int32_t> node_at_;
+  std::vector<Pt> pos_;
+  std::vector<std::uint8_t> quad_, alive_, done_;
+  std::vector<detail::ScanBox> box_;
+  std::vector<std::vector<std::uint32_t>> edges_;
+  std::size_t edge_count_ = 0, live_nodes_ = 0;
+  // Per-query scratch, sized to the node count and reused (generation stamps).
+  std::vector<double> g_, to_goal_;
+  std::vector<std::uint32_t> parent_, stamp_, closed_, goal_stamp_;
+  std::uint32_t query_ = 0;
+  detail::MinHeap heap_;
+};
+
+}  // namespace
+
+std::unique_ptr<PlannerImpl> make_fast_planner(const Grid& grid, bool allow_squeeze) {
+  return std::make_unique<FastPlanner>(grid, allow_squeeze);
+}
+
+}  // namespace autodrone::planner

@@ -1,0 +1,200 @@
+#include "autodrone/planner/planner.hpp"
+
+#include "planner_impl.hpp"
+
+#include <cmath>
+#include <numbers>
+#include <sstream>
+
+namespace autodrone::planner {
+
+const char* to_string(Status s) {
+  switch (s) {
+    case Status::found: return "found";
+    case Status::unreachable: return "unreachable";
+    case Status::invalid_endpoint: return "invalid_endpoint";
+  }
+  return "?";
+}
+
+const char* to_string(Method m) { return m == Method::paper ? "paper" : "fast"; }
+
+double heading_deg(const Vec2& a, const Vec2& b) {
+  double h = std::atan2(b.y() - a.y(), b.x() - a.x()) * 180.0 / std::numbers::pi;
+  if (h < 0) h += 360.0;
+  if (h >= 360.0) h -= 360.0;
+  return h;
+}
+
+namespace {
+
+std::unique_ptr<PlannerImpl> make_impl(const Grid& g, const PlannerDef& def) {
+  return def.method == Method::paper ? make_paper_planner(g, def.allow_squeeze) : make_fast_planner(g, def.allow_squeeze);
+}
+
+std::string fmt_point(const Vec2& p) {
+  std::ostringstream os;
+  os << "(" << p.x() << ", " << p.y() << ")";
+  return os.str();
+}
+
+}  // namespace
+
+namespace {
+struct Grids {
+  Grid original, search;
+};
+// The facade's engine: the grids (as given, and inflated by the clearance)
+// beside the method's engine, so the public header names neither.
+class Engine final : public PlannerImpl {
+ public:
+  Engine(const Grid& g, const PlannerDef& def) : grids{g, g.inflated(def.clearance_m)}, impl(make_impl(grids.search, def)) {}
+  void plan(detail::Pt a, detail::Pt b, PlanResult& out) override { impl->plan(a, b, out); }
+  void changed(const Grid& g, int x0, int y0, int x1, int y1) override { impl->changed(g, x0, y0, x1, y1); }
+  double warm_up() override { return impl->warm_up(); }
+  const detail::Occupancy& occupancy() const override { return impl->occupancy(); }
+  Grids grids;
+  std::unique_ptr<PlannerImpl> impl;
+};
+Engine& engine(const std::unique_ptr<PlannerImpl>& p) { return static_cast<Engine&>(*p); }
+}  // namespace
+
+Planner::Planner(const Grid& grid, PlannerDef def) : def_(def) {
+  if (!(def.clearance_m >= 0) || !std::isfinite(def.clearance_m))
+    throw MapError("clearance must be a finite number of metres >= 0");
+  auto t0 = std::chrono::steady_clock::now();
+  impl_ = std::make_unique<Engine>(grid, def);
+  build_us_ = detail::elapsed_us(t0);
+}
+
+Planner::~Planner() = default;
+Planner::Planner(Planner&&) noexcept = default;
+Planner& Planner::operator=(Planner&&) noexcept = default;
+
+const Grid& Planner::grid() const { return engine(impl_).grids.original; }
+const Grid& Planner::search_grid() const { return engine(impl_).grids.search; }
+
+double Planner::warm_up() { return impl_->warm_up(); }
+
+PlanResult Planner::plan(const Vec2& from, const Vec2& to) {
+  auto t0 = std::chrono::steady_clock::now();
+  PlanResult out;
+  out.build_us = build_us_;
+  const Grids& g = engine(impl_).grids;
+  const double p = g.search.cell_size();
+  auto check = [&](const Vec2& pt, const char* name) -> bool {
+    if (!std::isfinite(pt.x()) || !std::isfinite(pt.y())) {
+      out.reason = std::string(name) + " is not a finite point";
+      return false;
+    }
+    if (pt.x() < 0 || pt.y() < 0 || pt.x() > g.search.width_m() || pt.y() > g.search.height_m()) {
+      out.reason = std::string(name) + " " + fmt_point(pt) + " is outside the map [0, " + std::to_string(g.search.width_m()) +
+                   "] x [0, " + std::to_string(g.search.height_m()) + "] m";
+      return false;
+    }
+    const detail::Pt c{pt.x() / p, pt.y() / p};
+    if (!impl_->occupancy().point_free(c)) {
+      detail::Occupancy plain(g.original, true);
+      if (!plain.point_free(c))
+        out.reason = std::string(name) + " " + fmt_point(pt) + " is inside an obstacle (cell " +
+                     std::to_string(static_cast<int>(std::floor(c.x))) + ", " + std::to_string(static_cast<int>(std::floor(c.y))) + ")";
+      else if (def_.clearance_m > 0 && !detail::Occupancy(g.search, true).point_free(c))
+        out.reason = std::string(name) + " " + fmt_point(pt) + " is closer than the clearance " + std::to_string(def_.clearance_m) +
+                     " m to an obstacle";
+      else
+        out.reason = std::string(name) + " " + fmt_point(pt) + " is a point where obstacles touch diagonally and the squeeze is forbidden";
+      return false;
+    }
+    return true;
+  };
+  if (!check(from, "start") || !check(to, "destination")) {
+    out.status = Status::invalid_endpoint;
+    out.query_us = detail::elapsed_us(t0);
+    return out;
+  }
+  const detail::Pt s{from.x() / p, from.y() / p}, d{to.x() / p, to.y() / p};
+  if (s.x == d.x && s.y == d.y) {
+    out.status = Status::found;
+    out.waypoints = {from, to};
+    out.headings_deg = {0.0};
+  } else {
+    out.waypoints.clear();
+    PlanResult raw;
+    impl_->plan(s, d, raw);
+    out.status = raw.status;
+    out.reason = raw.reason;
+    out.vertices = raw.vertices;
+    out.edges = raw.edges;
+    out.expanded = raw.expanded;
+    if (raw.found()) {
+      for (std::size_t i = 0; i < raw.waypoints.size(); ++i) {
+        // Exact endpoints as given; interior points are corners, scaled.
+        if (i == 0) out.waypoints.push_back(from);
+        else if (i + 1 == raw.waypoints.size()) out.waypoints.push_back(to);
+        else out.waypoints.emplace_back(raw.waypoints[i].x() * p, raw.waypoints[i].y() * p);
+      }
+      for (std::size_t i = 0; i + 1 < out.waypoints.size(); ++i) {
+        out.length += (out.waypoints[i + 1] - out.waypoints[i]).norm();
+        out.headings_deg.push_back(heading_deg(out.waypoints[i], out.waypoints[i + 1]));
+      }
+    }
+  }
+  out.query_us = detail::elapsed_us(t0);
+  return out;
+}
+
+double Planner::update(std::span<const CellChange> changes) {
+  auto t0 = std::chrono::steady_clock::now();
+  if (changes.empty()) return 0.0;
+  Grids& g = engine(impl_).grids;
+  int x0 = g.original.width(), y0 = g.original.height(), x1 = -1, y1 = -1;
+  for (const CellChange& c : changes) {
+    if (!g.original.inside(c.cell.x, c.cell.y)) continue;
+    g.original.set(c.cell.x, c.cell.y, c.blocked, c.height_m);
+    x0 = std::min(x0, c.cell.x); x1 = std::max(x1, c.cell.x);
+    y0 = std::min(y0, c.cell.y); y1 = std::max(y1, c.cell.y);
+  }
+  if (x1 < 0) return detail::elapsed_us(t0);
+  if (def_.clearance_m > 0) {
+    // Recompute the inflation only around the changed cells.
+    const double r = def_.clearance_m / g.original.cell_size();
+    const int k = static_cast<int>(std::ceil(r)) + 1;
+    x0 -= k; y0 -= k; x1 += k; y1 += k;
+    for (int y = std::max(0, y0); y <= std::min(g.search.height() - 1, y1); ++y)
+      for (int x = std::max(0, x0); x <= std::min(g.search.width() - 1, x1); ++x) {
+        bool blocked = false;
+        double h = 0;
+        for (int dy = -k; dy <= k; ++dy)
+          for (int dx = -k; dx <= k; ++dx) {
+            if (!g.original.inside(x + dx, y + dy) || !g.original.blocked(x + dx, y + dy)) continue;
+            const double gx = std::max(0, std::abs(dx) - 1), gy = std::max(0, std::abs(dy) - 1);
+            if ((dx == 0 && dy == 0) || gx * gx + gy * gy < r * r) {
+              blocked = true;
+              h = std::max(h, g.original.obstacle_height(x + dx, y + dy));
+            }
+          }
+        g.search.set(x, y, blocked, h);
+      }
+  } else {
+    for (const CellChange& c : changes) g.search.set(c.cell.x, c.cell.y, c.blocked, c.height_m);
+  }
+  impl_->changed(g.search, x0, y0, x1, y1);
+  return detail::elapsed_us(t0);
+}
+
+bool path_is_free(const Grid& grid, std::span<const Vec2> path, bool allow_squeeze, std::string* why) {
+  const detail::Occupancy occ(grid, allow_squeeze);
+  const double p = grid.cell_size();
+  for (std::size_t i = 0; i + 1 < path.size() || (path.size() == 1 && i == 0); ++i) {
+    const Vec2& a = path[i];
+    const Vec2& b = path.size() == 1 ? path[0] : path[i + 1];
+    if (!segment_free(occ, {a.x() / p, a.y() / p}, {b.x() / p, b.y() / p})) {
+      if (why) *why = "leg " + std::to_string(i) + " " + fmt_point(a) + " -> " + fmt_point(b) + " is not obstacle-free";
+      return false;
+    }
+    if (path.size() == 1) break;
+  }
+  return true;
+}
+
+}  // namespace autodrone::planner

@@ -1,0 +1,91 @@
+#pragma once
+// Visibility on a grid of closed free cells, in cell units (1 = one cell side).
+// All predicates are cross-multiplications, exact for corner and cell-centre
+// coordinates (small dyadic numbers); arbitrary points are approximated in
+// double precision.
+
+#include "autodrone/planner/grid.hpp"
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+namespace autodrone::planner::detail {
+
+struct Pt {
+  double x = 0;
+  double y = 0;
+};
+
+/// A maximal run of free cells [begin, end) in one row, as x extents.
+struct Run {
+  int begin = 0;
+  int end = 0;
+};
+
+/// Quadrant bits of the four cells around lattice point (X, Y).
+enum : std::uint8_t { kQ0 = 1, kQ1 = 2, kQ2 = 4, kQ3 = 8 };  // (X,Y), (X-1,Y), (X-1,Y-1), (X,Y-1)
+
+/// Occupancy with a blocked border, free runs per row, and lattice-point classes.
+class Occupancy {
+ public:
+  Occupancy() = default;
+  Occupancy(const Grid& grid, bool allow_squeeze);
+
+  int width() const { return w_; }
+  int height() const { return h_; }
+  bool allow_squeeze() const { return squeeze_; }
+  bool blocked(int x, int y) const { return cells_[static_cast<std::size_t>(y + 1) * stride_ + static_cast<std::size_t>(x + 1)] != 0; }
+  /// Which of the four cells around lattice point (X, Y) are blocked (kQ* bits).
+  std::uint8_t quad_mask(int X, int Y) const {
+    return static_cast<std::uint8_t>((blocked(X, Y) ? kQ0 : 0) | (blocked(X - 1, Y) ? kQ1 : 0) |
+                                     (blocked(X - 1, Y - 1) ? kQ2 : 0) | (blocked(X, Y - 1) ? kQ3 : 0));
+  }
+  /// Blocked cells touch only diagonally at (X, Y).
+  bool is_pinch(int X, int Y) const {
+    std::uint8_t m = quad_mask(X, Y);
+    return m == (kQ0 | kQ2) || m == (kQ1 | kQ3);
+  }
+  /// Sorted x of the pinch points on lattice line y = Y.
+  std::span<const int> pinches_on_line(int Y) const { return pinches_[static_cast<std::size_t>(Y)]; }
+  std::span<const Run> runs(int row) const { return runs_[static_cast<std::size_t>(row)]; }
+
+  /// True if point p lies in a closed free cell (and, without squeeze, is no pinch).
+  bool point_free(Pt p) const;
+  /// Re-reads rows [y0, y1] (clamped) of the grid after cells changed.
+  void refresh(const Grid& grid, int y0, int y1);
+
+ private:
+  void rebuild_row(int row);
+  void rebuild_line(int Y);
+  int w_ = 0, h_ = 0;
+  std::size_t stride_ = 0;
+  bool squeeze_ = true;
+  std::vector<std::uint8_t> cells_;
+  std::vector<std::vector<Run>> runs_;
+  std::vector<std::vector<int>> pinches_;
+};
+
+/// True if the closed segment a-b lies in the closed free cells (see Occupancy).
+bool segment_free(const Occupancy& occ, Pt a, Pt b);
+
+/// Lattice points to report from a scan, per line y = Y, sorted by x.
+struct LineNodes {
+  std::vector<std::vector<std::pair<int, std::uint32_t>>> lines;  // (X, node id)
+};
+
+/// Region a scan looked at, in cell units (for invalidation after changes).
+struct ScanBox {
+  int x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+};
+
+/// Calls visit(id, X, Y) for every node of `nodes` visible from `root`
+/// (the segment root-node lies in the free cells), root itself excluded.
+/// Visible nodes are reported once each. Cost grows with the size of the
+/// boundary of the visible region, not its area.
+template <class Visit>
+ScanBox scan_visible(const Occupancy& occ, const LineNodes& nodes, Pt root, Visit&& visit);
+
+}  // namespace autodrone::planner::detail
+
+#include "visibility_scan.inl"

@@ -1,1 +1,28 @@
+include(GoogleTest)
 
+# One test file per planner source file (MuJoCo style), plus the map sweep.
+add_executable(planner_tests
+  planner/grid_test.cpp
+  planner/visibility_test.cpp
+  planner/planner_test.cpp
+  planner/fast_planner_test.cpp
+  planner/paper_planner_test.cpp
+  planner/svg_test.cpp
+)
+target_include_directories(planner_tests PRIVATE ${PROJECT_SOURCE_DIR}/planner/src)
+target_link_libraries(planner_tests PRIVATE autodrone::planner GTest::gtest_main autodrone_warnings)
+target_compile_definitions(planner_tests PRIVATE AUTODRONE_MAPS_DIR="${PROJECT_SOURCE_DIR}/scenarios/maps")
+gtest_discover_tests(planner_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS planner)
+
+add_executable(movingai_maps_test planner/movingai_maps_test.cpp)
+target_link_libraries(movingai_maps_test PRIVATE autodrone::planner GTest::gtest_main autodrone_warnings)
+target_compile_definitions(movingai_maps_test PRIVATE AUTODRONE_MAPS_DIR="${PROJECT_SOURCE_DIR}/scenarios/maps")
+gtest_discover_tests(movingai_maps_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS maps TIMEOUT 900)
+
+# The command line, as a user runs it: exit codes and messages.
+add_test(NAME cli.bad_inputs COMMAND ${CMAKE_COMMAND} -DPLAN=$<TARGET_FILE:autodrone-plan>
+         -DSRC=${PROJECT_SOURCE_DIR} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/plan_cli_test.cmake)
+
+# Dependency direction: the planner includes no Box2D and no DDS.
+add_test(NAME layering.planner_is_eigen_only COMMAND ${CMAKE_COMMAND} -DDIR=${PROJECT_SOURCE_DIR}/planner
+         -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/layering_test.cmake)

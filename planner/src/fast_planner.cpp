@@ -49,6 +49,10 @@ class FastPlanner final : public PlannerImpl {
         const bool want = is_node(X, Y);
         if (want && id < 0) {
           add_node(X, Y);
+        } else if (want && quad_[static_cast<std::size_t>(id)] != occ_.quad_mask(X, Y)) {
+          // Still a node, but its obstacle turned: tangents differ.
+          quad_[static_cast<std::size_t>(id)] = occ_.quad_mask(X, Y);
+          drop_edges(static_cast<std::uint32_t>(id));
         } else if (!want && id >= 0) {
           auto& line = nodes_.lines[static_cast<std::size_t>(Y)];
           line.erase(std::find_if(line.begin(), line.end(), [&](auto& n) { return n.second == static_cast<std::uint32_t>(id); }));

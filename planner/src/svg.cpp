@@ -5,6 +5,18 @@
 #include <sstream>
 
 namespace autodrone::planner {
+namespace {
+std::string escape_xml(const std::string& in) {
+  std::string out;
+  for (char c : in) {
+    if (c == '&') out += "&amp;";
+    else if (c == '<') out += "&lt;";
+    else if (c == '>') out += "&gt;";
+    else out += c;
+  }
+  return out;
+}
+}  // namespace
 
 std::string render_svg(const Grid& grid, const std::vector<SvgPath>& paths, const SvgDef& def) {
   const int W = grid.width(), H = grid.height();
@@ -59,7 +71,7 @@ std::string render_svg(const Grid& grid, const std::vector<SvgPath>& paths, cons
     os << "<text x=\"" << X(d.x()) + r * 1.6 << "\" y=\"" << Y(d.y()) - r * 1.6 << "\" font-family=\"sans-serif\" font-size=\"13\">D</text>\n";
   }
   if (!def.title.empty())
-    os << "<text x=\"" << margin << "\" y=\"" << ih - 8 << "\" font-family=\"sans-serif\" font-size=\"13\">" << def.title << "</text>\n";
+    os << "<text x=\"" << margin << "\" y=\"" << ih - 8 << "\" font-family=\"sans-serif\" font-size=\"13\">" << escape_xml(def.title) << "</text>\n";
   os << "</svg>\n";
   return os.str();
 }

@@ -45,11 +45,16 @@ void scan_half(const Occupancy& occ, const LineNodes& nodes, Pt r, int dir, Visi
     const double h0 = std::abs(ylo - r.y), h1 = std::abs(yhi - r.y);
     next.clear();
     const auto runs = occ.runs(j);
+    // Every cell a cone looks at, blocked or not, is part of the scanned region.
+    box.y0 = std::min(box.y0, j);
+    box.y1 = std::max(box.y1, j + 1);
     for (const Cone& c : cones) {
       // x-range the cone covers in this strip (loose; the exact test follows).
       double xmin = -1, xmax = occ.width() + 1.0;
       if (c.lo.d > 0) { double u = c.lo.n / c.lo.d; xmin = r.x + std::min(u * h0, u * h1) - 1e-7; }
       if (c.hi.d > 0) { double u = c.hi.n / c.hi.d; xmax = r.x + std::max(u * h0, u * h1) + 1e-7; }
+      box.x0 = std::min(box.x0, static_cast<int>(std::floor(std::max(-1.0, xmin))) - 1);
+      box.x1 = std::max(box.x1, static_cast<int>(std::ceil(std::min(occ.width() + 1.0, xmax))) + 1);
       auto it = std::lower_bound(runs.begin(), runs.end(), xmin,
                                  [](const Run& run, double x) { return run.end < x; });
       for (; it != runs.end() && it->begin <= xmax; ++it) {
@@ -74,18 +79,13 @@ void scan_half(const Occupancy& occ, const LineNodes& nodes, Pt r, int dir, Visi
     // Nodes on the far line of the strip.
     const int Y = static_cast<int>(yhi);
     const auto& line = nodes.lines[static_cast<std::size_t>(Y)];
-    if (!next.empty()) {
-      box.y0 = std::min(box.y0, std::min(j, Y));
-      box.y1 = std::max(box.y1, std::max(j + 1, Y));
-    }
     for (const Cone& k : next) {
       double xa = r.x + k.lo.n / k.lo.d * h1, xb = r.x + k.hi.n / k.hi.d * h1;
-      box.x0 = std::min(box.x0, static_cast<int>(std::floor(std::min(xa, r.x))) - 1);
-      box.x1 = std::max(box.x1, static_cast<int>(std::ceil(std::max(xb, r.x))) + 1);
       auto it = std::lower_bound(line.begin(), line.end(), xa - 1e-7,
                                  [](const std::pair<int, std::uint32_t>& n, double x) { return n.first < x; });
       for (; it != line.end() && it->first <= xb + 1e-7; ++it)
-        if (cone_contains(k, {it->first - r.x, h1})) visit(it->second, it->first, Y);
+        if (cone_contains(k, {it->first - r.x, h1}) && (occ.allow_squeeze() || !occ.is_pinch(it->first, Y)))
+          visit(it->second, it->first, Y);
     }
     if (!occ.allow_squeeze() && !next.empty()) {
       // Without the squeeze a pinch point is an obstacle: cut its ray out.
@@ -123,12 +123,14 @@ void scan_horizontal(const Occupancy& occ, const LineNodes& nodes, Pt r, int dir
   // cell on either side of it is free.
   double x = r.x;
   int c = dir > 0 ? static_cast<int>(std::floor(r.x)) : static_cast<int>(std::ceil(r.x)) - 1;
+  box.y0 = std::min(box.y0, Y - 1);
+  box.y1 = std::max(box.y1, Y + 1);
   while (c >= 0 && c < occ.width()) {
+    box.x0 = std::min(box.x0, c - 1);
+    box.x1 = std::max(box.x1, c + 2);
     if (occ.blocked(c, Y - 1) && occ.blocked(c, Y)) break;
     int X = dir > 0 ? c + 1 : c;  // lattice point at the end of this piece
     if (X == x) { c += dir; continue; }
-    box.x0 = std::min(box.x0, X - 1);
-    box.x1 = std::max(box.x1, X + 1);
     if (!occ.allow_squeeze() && occ.is_pinch(X, Y)) break;
     auto it = std::lower_bound(line.begin(), line.end(), X,
                                [](const std::pair<int, std::uint32_t>& n, int v) { return n.first < v; });

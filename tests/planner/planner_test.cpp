@@ -1,0 +1,259 @@
+// Property tests of the planner facade against the brute-force reference, the
+// paper's worked example, endpoint errors, clearance and incremental updates.
+#include "autodrone/planner/planner.hpp"
+#include "reference.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+namespace ap = autodrone::planner;
+
+namespace {
+
+ap::Grid random_grid(std::mt19937_64& rng, int w, int h, double density) {
+  ap::Grid g(w, h, 1.0);
+  std::bernoulli_distribution blocked(density);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x)
+      if (blocked(rng)) g.set(x, y, true);
+  return g;
+}
+
+ap::Vec2 random_point(std::mt19937_64& rng, int w, int h) {
+  std::uniform_int_distribution<int> kind(0, 2), X(0, w), Y(0, h);
+  switch (kind(rng)) {
+    case 0: return {double(X(rng)), double(Y(rng))};  // a corner
+    case 1: return {std::min(w - 1, X(rng)) + 0.5, std::min(h - 1, Y(rng)) + 0.5};  // a cell centre
+    default: {
+      std::uniform_real_distribution<double> ux(0, w), uy(0, h);
+      return {ux(rng), uy(rng)};  // anywhere
+    }
+  }
+}
+
+struct Counts {
+  int found = 0, unreachable = 0, invalid = 0;
+};
+
+// Every query: same status as the reference, same length to 1e-9, a path the
+// reference's exact checker accepts, starting at S and ending at D.
+void check_against_reference(std::uint64_t seed, int maps, int max_side, Counts& counts) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> unit(0, 1);
+  for (int m = 0; m < maps; ++m) {
+    const int w = 1 + int(max_side * unit(rng) * unit(rng)), h = 1 + int(max_side * unit(rng) * unit(rng));
+    const double density = 0.6 * unit(rng);
+    const ap::Grid grid = random_grid(rng, std::min(w, max_side), std::min(h, max_side), density);
+    const reference::Map rmap = reference::Map::from(grid);
+    for (bool squeeze : {true, false}) {
+      const reference::Graph ref(rmap, squeeze);
+      ap::Planner fast(grid, {ap::Method::fast, squeeze, 0.0});
+      ap::Planner paper(grid, {ap::Method::paper, squeeze, 0.0});
+      for (int q = 0; q < 6; ++q) {
+        const ap::Vec2 s = random_point(rng, grid.width(), grid.height()), d = random_point(rng, grid.width(), grid.height());
+        const double want = ref.shortest(s, d);
+        for (ap::Planner* planner : {&fast, &paper}) {
+          const ap::PlanResult r = planner->plan(s, d);
+          SCOPED_TRACE(testing::Message() << "seed " << seed << " map " << m << " " << grid.width() << "x" << grid.height()
+                                          << " squeeze " << squeeze << " method " << ap::to_string(planner->def().method)
+                                          << " s (" << s.x() << "," << s.y() << ") d (" << d.x() << "," << d.y() << ")");
+          if (want == -2) {
+            ASSERT_EQ(r.status, ap::Status::invalid_endpoint);
+            ASSERT_FALSE(r.reason.empty());
+            if (planner == &fast) ++counts.invalid;
+            continue;
+          }
+          if (want == -1) {
+            ASSERT_EQ(r.status, ap::Status::unreachable);
+            if (planner == &fast) ++counts.unreachable;
+            continue;
+          }
+          ASSERT_EQ(r.status, ap::Status::found) << r.reason;
+          ASSERT_NEAR(r.length, want, 1e-9);
+          ASSERT_GE(r.waypoints.size(), 2u);
+          ASSERT_EQ(r.waypoints.front(), s);
+          ASSERT_EQ(r.waypoints.back(), d);
+          ASSERT_EQ(r.headings_deg.size(), r.waypoints.size() - 1);
+          for (std::size_t i = 0; i + 1 < r.waypoints.size(); ++i)
+            ASSERT_TRUE(reference::segment_free(rmap, r.waypoints[i], r.waypoints[i + 1], squeeze)) << "leg " << i;
+          if (planner == &fast) ++counts.found;
+        }
+      }
+    }
+  }
+}
+
+}  // namespace
+
+TEST(PlannerProperty, SmallMapsMatchBruteForce) {
+  Counts c;
+  check_against_reference(1, 2500, 12, c);
+  // The sample must exercise every outcome, or the test proves little.
+  EXPECT_GT(c.found, 5000);
+  EXPECT_GT(c.unreachable, 200);
+  EXPECT_GT(c.invalid, 500);
+}
+
+TEST(PlannerProperty, LargerMapsMatchBruteForce) {
+  Counts c;
+  check_against_reference(2, 120, 30, c);
+  EXPECT_GT(c.found, 300);
+}
+
+TEST(PlannerProperty, ClearancePathsKeepTheirDistance) {
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> unit(0, 1);
+  int checked = 0;
+  for (int m = 0; m < 300; ++m) {
+    const int w = 4 + int(26 * unit(rng)), h = 4 + int(26 * unit(rng));
+    const ap::Grid grid = random_grid(rng, w, h, 0.25 * unit(rng));
+    for (double r : {0.3, 0.7, 1.5}) {
+      ap::Planner planner(grid, {ap::Method::fast, true, r});
+      for (int q = 0; q < 3; ++q) {
+      const ap::Vec2 s = random_point(rng, w, h), d = random_point(rng, w, h);
+      const ap::PlanResult res = planner.plan(s, d);
+      if (!res.found()) continue;
+      ++checked;
+      for (std::size_t i = 0; i + 1 < res.waypoints.size(); ++i)
+        for (int y = 0; y < h; ++y)
+          for (int x = 0; x < w; ++x)
+            if (grid.blocked(x, y)) {
+              ASSERT_GE(reference::segment_cell_distance(res.waypoints[i], res.waypoints[i + 1], x, y), r - 1e-9)
+                  << "map " << m << " r " << r << " leg " << i << " cell " << x << "," << y;
+            }
+      }
+    }
+  }
+  EXPECT_GT(checked, 200);
+}
+
+TEST(PlannerPaperExample, SixByFourCellsOfThreeUnits) {
+  // The paper's Fig. 3(a) arithmetic on a layout of our own: 6 x 4 cells of 3
+  // units, 5 obstacle cells, optimum (0,0) -> (9,9) -> (18,12).
+  const ap::Grid grid = ap::Grid::parse_ascii(
+      "#.....\n"
+      "...#..\n"
+      "...#..\n"
+      "...#.#\n",
+      "fig3a", 3.0);
+  ASSERT_EQ(grid.blocked_count(), 5u);
+  for (ap::Method m : {ap::Method::paper, ap::Method::fast}) {
+    ap::Planner planner(grid, {m});
+    const ap::PlanResult r = planner.plan({0, 0}, {18, 12});
+    ASSERT_TRUE(r.found());
+    EXPECT_NEAR(r.length, std::sqrt(162.0) + std::sqrt(90.0), 1e-12);
+    EXPECT_NEAR(r.length, 22.2148, 1e-4);
+    ASSERT_EQ(r.waypoints.size(), 3u);
+    EXPECT_EQ(r.waypoints[1], ap::Vec2(9, 9));
+    EXPECT_NEAR(r.headings_deg[0], 45.0, 1e-12);
+    EXPECT_NEAR(r.headings_deg[1], std::atan2(1.0, 3.0) * 180 / M_PI, 1e-12);
+  }
+}
+
+TEST(PlannerSemantics, SqueezeThroughDiagonalTouchOnlyWhenAllowed) {
+  // Two blocked cells touching at (1,1); the only way from lower-right to
+  // upper-left through the middle is the pinch.
+  const ap::Grid grid = ap::Grid::parse_ascii(
+      "#.#\n"
+      ".#.\n"
+      "#.#\n", "pinch");
+  ap::Planner squeeze(grid, {ap::Method::fast, true});
+  ap::PlanResult r = squeeze.plan({0, 1.5}, {1.5, 3});
+  ASSERT_TRUE(r.found());
+  EXPECT_EQ(r.waypoints.size(), 3u);
+  EXPECT_EQ(r.waypoints[1], ap::Vec2(1, 2));
+  ap::Planner strict(grid, {ap::Method::fast, false});
+  EXPECT_EQ(strict.plan({0, 1.5}, {1.5, 3}).status, ap::Status::unreachable);
+  ap::Planner strict_paper(grid, {ap::Method::paper, false});
+  EXPECT_EQ(strict_paper.plan({0, 1.5}, {1.5, 3}).status, ap::Status::unreachable);
+  EXPECT_EQ(strict.plan({1, 2}, {1.5, 3}).status, ap::Status::invalid_endpoint);
+}
+
+TEST(PlannerSemantics, NeverAlongAnEdgeSharedByTwoObstacleCells) {
+  // A wall of two cells stacked vertically: x = 1 between them is blocked, so
+  // the path goes around the wall's end instead of along the shared edge.
+  const ap::Grid grid = ap::Grid::parse_ascii(
+      "...\n"
+      "##.\n"
+      "...\n", "wall");
+  ap::Planner planner(grid);
+  const ap::PlanResult r = planner.plan({0, 1}, {2, 1});
+  ASSERT_TRUE(r.found());
+  EXPECT_NEAR(r.length, 2.0, 1e-12);  // along the wall's free bottom edge
+  const ap::PlanResult blocked = planner.plan({1, 0.5}, {1, 2.5});
+  ASSERT_TRUE(blocked.found());
+  EXPECT_GT(blocked.length, 2.0 + 1e-9);  // cannot cross x in [0, 2] at y = 1..2 straight
+}
+
+TEST(PlannerSemantics, MapBorderOnlyBesideAFreeCell) {
+  const ap::Grid grid = ap::Grid::parse_ascii(".#.\n...\n", "border");
+  ap::Planner planner(grid);
+  const ap::PlanResult r = planner.plan({0, 2}, {3, 2});  // along the top border, blocked in the middle
+  ASSERT_TRUE(r.found());
+  EXPECT_GT(r.length, 3.0 + 1e-9);
+}
+
+TEST(PlannerErrors, EndpointsOutsideOrInsideObstaclesHaveReasons) {
+  const ap::Grid grid = ap::Grid::parse_ascii("...\n.#.\n...\n", "e");
+  ap::Planner planner(grid);
+  ap::PlanResult r = planner.plan({1.5, 1.5}, {0, 0});
+  EXPECT_EQ(r.status, ap::Status::invalid_endpoint);
+  EXPECT_NE(r.reason.find("inside an obstacle"), std::string::npos) << r.reason;
+  r = planner.plan({0, 0}, {3.5, 0});
+  EXPECT_EQ(r.status, ap::Status::invalid_endpoint);
+  EXPECT_NE(r.reason.find("outside the map"), std::string::npos) << r.reason;
+  r = planner.plan({0, 0}, {NAN, 0});
+  EXPECT_EQ(r.status, ap::Status::invalid_endpoint);
+  EXPECT_NE(r.reason.find("not a finite"), std::string::npos) << r.reason;
+  ap::Planner clear(grid, {ap::Method::fast, true, 0.4});
+  r = clear.plan({1.2, 0.8}, {0, 0});
+  EXPECT_EQ(r.status, ap::Status::invalid_endpoint);
+  EXPECT_NE(r.reason.find("clearance"), std::string::npos) << r.reason;
+  EXPECT_THROW(ap::Planner(grid, {ap::Method::fast, true, -1.0}), ap::MapError);
+}
+
+TEST(PlannerResult, HeadingsAndDegenerateQuery) {
+  EXPECT_DOUBLE_EQ(ap::heading_deg({0, 0}, {1, 0}), 0.0);
+  EXPECT_DOUBLE_EQ(ap::heading_deg({0, 0}, {0, 1}), 90.0);
+  EXPECT_DOUBLE_EQ(ap::heading_deg({0, 0}, {-1, 0}), 180.0);
+  EXPECT_DOUBLE_EQ(ap::heading_deg({0, 0}, {0, -1}), 270.0);
+  const ap::Grid grid(4, 4, 2.0);
+  ap::Planner planner(grid);
+  const ap::PlanResult same = planner.plan({3, 3}, {3, 3});
+  EXPECT_TRUE(same.found());
+  EXPECT_EQ(same.length, 0.0);
+  const ap::PlanResult straight = planner.plan({0, 0}, {8, 8});
+  EXPECT_NEAR(straight.length, std::sqrt(128.0), 1e-12);  // metres, cells of 2 m
+}
+
+TEST(PlannerUpdate, ChangedCellsGiveTheSameAnswersAsARebuild) {
+  std::mt19937_64 rng(11);
+  std::uniform_int_distribution<int> cell(0, 39);
+  for (double clearance : {0.0, 0.6}) {
+    ap::Grid grid = random_grid(rng, 40, 40, 0.2);
+    ap::Planner planner(grid, {ap::Method::fast, true, clearance});
+    planner.warm_up();
+    for (int round = 0; round < 30; ++round) {
+      // A 3x3 obstacle moves by one cell.
+      std::vector<ap::CellChange> changes;
+      const int x = cell(rng) % 36, y = cell(rng) % 36;
+      for (int dy = 0; dy < 3; ++dy)
+        for (int dx = 0; dx < 4; ++dx) changes.push_back({{x + dx, y + dy}, dx > 0, 1e9});
+      planner.update(changes);
+      for (const auto& c : changes) grid.set(c.cell.x, c.cell.y, c.blocked, c.height_m);
+      ASSERT_EQ(planner.grid(), grid);
+      ASSERT_EQ(planner.search_grid(), grid.inflated(clearance));
+      ap::Planner fresh(grid, {ap::Method::fast, true, clearance});
+      for (int q = 0; q < 10; ++q) {
+        const ap::Vec2 s = random_point(rng, 40, 40), d = random_point(rng, 40, 40);
+        const ap::PlanResult a = planner.plan(s, d), b = fresh.plan(s, d);
+        ASSERT_EQ(a.status, b.status) << "round " << round;
+        if (a.found()) {
+          ASSERT_NEAR(a.length, b.length, 1e-9) << "round " << round;
+        }
+      }
+    }
+  }
+}

@@ -1,0 +1,74 @@
+#include "visibility.hpp"
+#include "reference.hpp"
+
+#include <gtest/gtest.h>
+
+#include <random>
+#include <set>
+
+namespace ap = autodrone::planner;
+namespace dt = autodrone::planner::detail;
+
+TEST(Visibility, SegmentFreeMatchesReference) {
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> unit(0, 1);
+  int tested = 0;
+  for (int m = 0; m < 400; ++m) {
+    const int w = 1 + int(10 * unit(rng)), h = 1 + int(10 * unit(rng));
+    ap::Grid g(w, h, 1.0);
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x)
+        if (unit(rng) < 0.4) g.set(x, y, true);
+    const auto ref = reference::Map::from(g);
+    for (bool squeeze : {true, false}) {
+      const dt::Occupancy occ(g, squeeze);
+      for (int q = 0; q < 50; ++q) {
+        auto pick = [&]() -> ap::Vec2 {
+          if (unit(rng) < 0.6) return {std::floor(unit(rng) * (w + 1)), std::floor(unit(rng) * (h + 1))};
+          return {unit(rng) * w, unit(rng) * h};
+        };
+        const ap::Vec2 a = pick(), b = pick();
+        ASSERT_EQ(dt::segment_free(occ, {a.x(), a.y()}, {b.x(), b.y()}), reference::segment_free(ref, a, b, squeeze))
+            << "map " << m << " (" << a.x() << "," << a.y() << ")-(" << b.x() << "," << b.y() << ") squeeze " << squeeze;
+        ++tested;
+      }
+    }
+  }
+  EXPECT_EQ(tested, 40000);
+}
+
+TEST(Visibility, ScanReportsExactlyTheVisibleLatticePoints) {
+  std::mt19937_64 rng(6);
+  std::uniform_real_distribution<double> unit(0, 1);
+  for (int m = 0; m < 300; ++m) {
+    const int w = 1 + int(14 * unit(rng)), h = 1 + int(14 * unit(rng));
+    ap::Grid g(w, h, 1.0);
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x)
+        if (unit(rng) < 0.45) g.set(x, y, true);
+    const auto ref = reference::Map::from(g);
+    for (bool squeeze : {true, false}) {
+      const dt::Occupancy occ(g, squeeze);
+      dt::LineNodes nodes;  // every lattice point is a node
+      nodes.lines.resize(static_cast<std::size_t>(h) + 1);
+      for (int Y = 0; Y <= h; ++Y)
+        for (int X = 0; X <= w; ++X) nodes.lines[Y].push_back({X, static_cast<std::uint32_t>(Y * (w + 1) + X)});
+      for (int q = 0; q < 4; ++q) {
+        ap::Vec2 root = q < 2 ? ap::Vec2(std::floor(unit(rng) * (w + 1)), std::floor(unit(rng) * (h + 1)))
+                              : ap::Vec2(std::floor(unit(rng) * w) + 0.5, std::floor(unit(rng) * h) + 0.5);
+        if (!reference::point_free(ref, root, squeeze)) continue;
+        std::set<std::uint32_t> seen;
+        dt::scan_visible(occ, nodes, {root.x(), root.y()}, [&](std::uint32_t id, int, int) {
+          ASSERT_TRUE(seen.insert(id).second) << "reported twice";
+        });
+        for (int Y = 0; Y <= h; ++Y)
+          for (int X = 0; X <= w; ++X) {
+            if (X == root.x() && Y == root.y()) continue;
+            const bool want = reference::segment_free(ref, root, ap::Vec2(X, Y), squeeze);
+            ASSERT_EQ(seen.count(static_cast<std::uint32_t>(Y * (w + 1) + X)) == 1, want)
+                << "map " << m << " root (" << root.x() << "," << root.y() << ") point (" << X << "," << Y << ") squeeze " << squeeze;
+          }
+      }
+    }
+  }
+}

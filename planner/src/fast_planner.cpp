@@ -123,9 +123,11 @@ class FastPlanner final : public PlannerImpl {
       const Pt pu = pos_[u];
       if (goal_stamp_[u] == query_) relax(D, g_[u] + to_goal_[u], u, d);
       if (!done_[u]) expand_edges(u);
+      const Pt pp = parent_[u] == S ? s : pos_[parent_[u]];
       for (std::uint32_t v : edges_[u]) {
         if (closed_[v] == query_) continue;
         const Pt pv = pos_[v];
+        if (!taut(u, pp, pu, pv)) continue;
         relax(v, g_[u] + detail::dist(pu, pv), u, pv);
       }
     }
@@ -181,6 +183,23 @@ class FastPlanner final : public PlannerImpl {
     if ((m & (detail::kQ0 | detail::kQ2)) && p > 0) return false;
     if ((m & (detail::kQ1 | detail::kQ3)) && p < 0) return false;
     return true;
+  }
+  // A shortest path bends at u only around u's obstacle: p -> u -> v is taut if
+  // a blocked quadrant at u lies inside the turn. (A bend with the obstacle on
+  // the outside can be shortcut, so no shortest path has one, ties included.)
+  bool taut(std::uint32_t u, Pt p, Pt pu, Pt pv) const {
+    const double ax = pu.x - p.x, ay = pu.y - p.y, bx = pv.x - pu.x, by = pv.y - pu.y;
+    const double turn = ax * by - ay * bx;
+    if (turn == 0) return ax * bx + ay * by > 0;  // straight on
+    static constexpr double qx[4] = {1, -1, -1, 1}, qy[4] = {1, 1, -1, -1};
+    const std::uint8_t m = quad_[u];
+    for (int q = 0; q < 4; ++q) {
+      if (!(m & (1u << q))) continue;
+      const double c1 = bx * qy[q] - by * qx[q];    // b x q
+      const double c2 = qx[q] * -ay - qy[q] * -ax;  // q x (-a)
+      if (turn > 0 ? (c1 > 0 && c2 > 0) : (c1 < 0 && c2 < 0)) return true;
+    }
+    return false;
   }
   void expand_edges(std::uint32_t u) {
     const Pt pu = pos_[u];

@@ -27,7 +27,8 @@ namespace detail {
 inline double elapsed_us(std::chrono::steady_clock::time_point since) {
   return std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - since).count();
 }
-inline double dist(Pt a, Pt b) { return std::hypot(a.x - b.x, a.y - b.y); }
+// sqrt, not hypot: hypot is several times slower and overflow cannot happen here.
+inline double dist(Pt a, Pt b) { return std::sqrt((a.x - b.x) * (a.x - b.x) + (a.y - b.y) * (a.y - b.y)); }
 
 /// Binary min-heap of (key, id) with lazy deletion; storage kept between queries.
 struct MinHeap {

@@ -1,0 +1,281 @@
+// Planner benchmarks: prints figures, writes CSV and an SVG plot like the
+// paper's Fig. 2. Times are wall-clock on this machine, medians of repeats.
+//  fig2a  g x g grids with g^2/5 obstacle cells, g = 5..80, bottom-left to top-right
+//  fig2b  g = 5..160 with 20 obstacle cells
+//  fig2c  80 x 80 with 40..1280 obstacle cells
+//  scale  g = 256, 512, 1024 at 20 %: build, warm-up, query median / p95, memory
+//  maps   every MovingAI map with its .scen queries
+//  update a 3x3 obstacle moving one cell on 1024 x 1024: update vs rebuild
+#include "autodrone/planner/planner.hpp"
+
+#include <CLI/CLI.hpp>
+
+#include <sys/resource.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <random>
+#include <sstream>
+
+namespace ap = autodrone::planner;
+namespace fs = std::filesystem;
+
+namespace {
+
+double now_us() {
+  return std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+double median(std::vector<double> v) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+double pct(std::vector<double> v, double q) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  return v[std::min(v.size() - 1, static_cast<std::size_t>(q * static_cast<double>(v.size())))];
+}
+long peak_rss_kb() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return u.ru_maxrss;
+}
+
+// g x g grid with `obstacles` distinct random blocked cells, never the two corner cells.
+ap::Grid random_obstacles(int g, int obstacles, std::uint64_t seed) {
+  ap::Grid grid(g, g, 1.0);
+  std::mt19937_64 rng(seed);
+  std::uniform_int_distribution<int> cell(0, g * g - 1);
+  const int limit = std::min(obstacles, g * g - 2);
+  int placed = 0;
+  while (placed < limit) {
+    const int c = cell(rng), x = c % g, y = c / g;
+    if ((x == 0 && y == 0) || (x == g - 1 && y == g - 1) || grid.blocked(x, y)) continue;
+    grid.set(x, y, true);
+    ++placed;
+  }
+  return grid;
+}
+
+struct Timing {
+  double build_us = 0, query_us = 0, total_us = 0, length = 0;
+  bool found = false;
+};
+
+Timing time_corner_to_corner(const ap::Grid& grid, ap::Method m, int repeats) {
+  std::vector<double> build, query, total;
+  Timing t;
+  for (int r = 0; r < repeats; ++r) {
+    const double t0 = now_us();
+    ap::Planner planner(grid, {m});
+    const double t1 = now_us();
+    const ap::PlanResult res = planner.plan({0, 0}, {grid.width_m(), grid.height_m()});
+    const double t2 = now_us();
+    build.push_back(t1 - t0);
+    query.push_back(t2 - t1);
+    total.push_back(t2 - t0);
+    t.found = res.found();
+    t.length = res.length;
+  }
+  t.build_us = median(build);
+  t.query_us = median(query);
+  t.total_us = median(total);
+  return t;
+}
+
+struct Series {
+  std::string name, color;
+  std::vector<std::pair<double, double>> points;  // x, milliseconds
+};
+
+// One panel of the plot: log-scale time against x.
+void panel(std::ostringstream& os, double ox, double oy, double w, double h, const std::string& xlabel,
+           const std::vector<Series>& series) {
+  double xmax = 0, ymin = 1e300, ymax = 0;
+  for (const auto& s : series)
+    for (auto [x, y] : s.points) {
+      xmax = std::max(xmax, x);
+      ymin = std::min(ymin, std::max(y, 1e-4));
+      ymax = std::max(ymax, y);
+    }
+  const double l0 = std::floor(std::log10(ymin)), l1 = std::ceil(std::log10(std::max(ymax, ymin * 10)));
+  auto X = [&](double x) { return ox + 50 + (w - 60) * x / xmax; };
+  auto Y = [&](double y) { return oy + h - 40 - (h - 60) * (std::log10(std::max(y, 1e-4)) - l0) / (l1 - l0); };
+  os << "<rect x=\"" << ox + 50 << "\" y=\"" << oy + 20 << "\" width=\"" << w - 60 << "\" height=\"" << h - 60
+     << "\" fill=\"none\" stroke=\"#444\"/>\n";
+  for (double l = l0; l <= l1; l += 1) {
+    os << "<line x1=\"" << ox + 50 << "\" x2=\"" << ox + w - 10 << "\" y1=\"" << Y(std::pow(10, l)) << "\" y2=\"" << Y(std::pow(10, l))
+       << "\" stroke=\"#ddd\" stroke-dasharray=\"3,3\"/>\n";
+    os << "<text x=\"" << ox + 46 << "\" y=\"" << Y(std::pow(10, l)) + 4 << "\" font-size=\"10\" text-anchor=\"end\">1e" << l << "</text>\n";
+  }
+  for (int k = 0; k <= 4; ++k) {
+    const double x = xmax * k / 4;
+    os << "<text x=\"" << X(x) << "\" y=\"" << oy + h - 26 << "\" font-size=\"10\" text-anchor=\"middle\">" << std::lround(x) << "</text>\n";
+  }
+  os << "<text x=\"" << ox + w / 2 << "\" y=\"" << oy + h - 8 << "\" font-size=\"11\" text-anchor=\"middle\">" << xlabel << "</text>\n";
+  os << "<text x=\"" << ox + 12 << "\" y=\"" << oy + h / 2 << "\" font-size=\"11\" transform=\"rotate(-90 " << ox + 12 << " " << oy + h / 2
+     << ")\" text-anchor=\"middle\">time (ms, log)</text>\n";
+  int legend = 0;
+  for (const auto& s : series) {
+    os << "<polyline fill=\"none\" stroke=\"" << s.color << "\" stroke-width=\"2\" points=\"";
+    for (auto [x, y] : s.points) os << X(x) << "," << Y(y) << " ";
+    os << "\"/>\n";
+    for (auto [x, y] : s.points) os << "<circle cx=\"" << X(x) << "\" cy=\"" << Y(y) << "\" r=\"3\" fill=\"" << s.color << "\"/>\n";
+    os << "<text x=\"" << ox + 58 << "\" y=\"" << oy + 34 + 13 * legend++ << "\" font-size=\"10\" fill=\"" << s.color << "\">" << s.name
+       << "</text>\n";
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"AutoDrone planner benchmarks"};
+  std::string out_dir = "build/bench";
+  int repeats = 5;
+  bool quick = false;
+  app.add_option("--out", out_dir, "directory for CSV and SVG");
+  app.add_option("--repeats", repeats, "repeats per point (median)")->check(CLI::PositiveNumber);
+  app.add_flag("--quick", quick, "smaller runs (for a smoke test)");
+  CLI11_PARSE(app, argc, argv);
+  fs::create_directories(out_dir);
+  std::setvbuf(stdout, nullptr, _IOLBF, 0);
+
+  std::ofstream fig(out_dir + "/fig2.csv");
+  fig << "experiment,g,obstacles,method,build_us,query_us,total_us,length\n";
+  std::vector<Series> panel_a{{"paper method", "#d62728", {}}, {"fast method", "#1f77b4", {}}, {"paper (Jana & Jana 2022)", "#999999", {}}};
+  std::vector<Series> panel_b = panel_a, panel_c = panel_a;
+  const double paper_a[][2] = {{5, 0.009}, {10, 0.027}, {20, 0.076}, {30, 0.361}, {40, 1.135}, {50, 2.829}, {60, 6.907}, {70, 12.145}, {80, 22.809}};
+  const double paper_b[][2] = {{5, 0.061}, {10, 0.024}, {20, 0.039}, {40, 0.032}, {80, 0.037}, {160, 0.043}};
+  const double paper_c[][2] = {{40, 0.063}, {80, 0.208}, {160, 0.632}, {320, 2.002}, {640, 6.663}, {1280, 22.809}};
+  for (auto& p : paper_a) panel_a[2].points.push_back({p[0], p[1] * 1000});
+  for (auto& p : paper_b) panel_b[2].points.push_back({p[0], p[1] * 1000});
+  for (auto& p : paper_c) panel_c[2].points.push_back({p[0], p[1] * 1000});
+
+  auto experiment = [&](const char* name, int g, int obstacles, std::vector<Series>& series, double x) {
+    const ap::Grid grid = random_obstacles(g, obstacles, 1000 + static_cast<std::uint64_t>(g) * 7 + static_cast<std::uint64_t>(obstacles));
+    const Timing paper = time_corner_to_corner(grid, ap::Method::paper, repeats);
+    const Timing fast = time_corner_to_corner(grid, ap::Method::fast, repeats * 20);
+    if (paper.found != fast.found || (paper.found && std::abs(paper.length - fast.length) > 1e-9))
+      std::printf("  !! methods disagree on %s g=%d o=%d\n", name, g, obstacles);
+    for (auto [t, m] : {std::pair{paper, "paper"}, std::pair{fast, "fast"}})
+      fig << name << "," << g << "," << obstacles << "," << m << "," << t.build_us << "," << t.query_us << "," << t.total_us << "," << t.length << "\n";
+    series[0].points.push_back({x, paper.total_us / 1000});
+    series[1].points.push_back({x, fast.total_us / 1000});
+    std::printf("%-6s g=%4d obstacles=%5d  paper %10.3f ms (build %.3f, query %.3f)  fast %8.4f ms (build %.4f, query %.4f)  length %.4f%s\n",
+                name, g, obstacles, paper.total_us / 1000, paper.build_us / 1000, paper.query_us / 1000, fast.total_us / 1000,
+                fast.build_us / 1000, fast.query_us / 1000, fast.length, fast.found ? "" : " (unreachable)");
+  };
+  std::printf("== Fig. 2(a): g x g, g^2/5 obstacle cells, corner to corner\n");
+  for (int g : {5, 10, 20, 30, 40, 50, 60, 70, 80}) experiment("fig2a", g, g * g / 5, panel_a, g);
+  std::printf("== Fig. 2(b): g x g, 20 obstacle cells\n");
+  for (int g : {5, 10, 20, 40, 80, 160}) experiment("fig2b", g, 20, panel_b, g);
+  std::printf("== Fig. 2(c): 80 x 80, o obstacle cells\n");
+  for (int o : {40, 80, 160, 320, 640, 1280}) experiment("fig2c", 80, o, panel_c, o);
+  fig.close();
+  {
+    std::ostringstream os;
+    os << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"1200\" height=\"340\" font-family=\"sans-serif\">\n"
+          "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
+    panel(os, 0, 0, 400, 320, "(a) grid size g, g^2/5 obstacles", panel_a);
+    panel(os, 400, 0, 400, 320, "(b) grid size g, 20 obstacles", panel_b);
+    panel(os, 800, 0, 400, 320, "(c) obstacles o on 80 x 80", panel_c);
+    os << "</svg>\n";
+    std::ofstream(out_dir + "/fig2.svg") << os.str();
+  }
+
+  // Scale: random 20 % maps, random queries between free cell centres.
+  std::ofstream scale(out_dir + "/scale.csv");
+  scale << "g,build_us,warm_up_us,query_median_us,query_p95_us,cold_query_median_us,peak_rss_kb\n";
+  std::printf("== scale: g x g at 20 %%, 200 random queries (fast method)\n");
+  for (int g : quick ? std::vector<int>{256} : std::vector<int>{256, 512, 1024}) {
+    const ap::Grid grid = random_obstacles(g, g * g / 5, 42);
+    std::mt19937_64 rng(7);
+    std::uniform_int_distribution<int> c(0, g - 1);
+    std::vector<std::pair<ap::Vec2, ap::Vec2>> qs;
+    while (qs.size() < 200) {
+      int x0 = c(rng), y0 = c(rng), x1 = c(rng), y1 = c(rng);
+      if (grid.blocked(x0, y0) || grid.blocked(x1, y1)) continue;
+      qs.push_back({{x0 + 0.5, y0 + 0.5}, {x1 + 0.5, y1 + 0.5}});
+    }
+    const long rss0 = peak_rss_kb();
+    const double t0 = now_us();
+    ap::Planner cold(grid);
+    const double build = now_us() - t0;
+    std::vector<double> cold_q;
+    for (auto& [a, b] : qs) cold_q.push_back(cold.plan(a, b).query_us);
+    ap::Planner planner(grid);
+    const double warm = planner.warm_up();
+    std::vector<double> q;
+    for (auto& [a, b] : qs) q.push_back(planner.plan(a, b).query_us);
+    const long rss = peak_rss_kb() - rss0;
+    scale << g << "," << build << "," << warm << "," << median(q) << "," << pct(q, 0.95) << "," << median(cold_q) << "," << rss << "\n";
+    std::printf("g=%4d  build %8.1f ms  warm-up %8.1f ms  query median %8.1f us  p95 %8.1f us  (cold cache: median %8.1f us)  peak RSS +%ld MB\n",
+                g, build / 1000, warm / 1000, median(q), pct(q, 0.95), median(cold_q), rss / 1024);
+  }
+
+  // MovingAI maps with their .scen queries.
+  std::ofstream maps(out_dir + "/maps.csv");
+  maps << "map,queries,build_us,warm_up_us,query_median_us,query_p95_us,cold_query_median_us\n";
+  std::printf("== MovingAI maps, every .scen query (fast method; 'cold' = before warm-up, caches filling)\n");
+  for (const char* name : {"dao/arena.map", "dao/den520d.map", "mazes/maze_000.map", "rooms/16room_000.map",
+                           "random20/random512-20-0.map", "starcraft/CatwalkAlley.map"}) {
+    const std::string path = std::string(AUTODRONE_MAPS_DIR) + "/" + name;
+    const ap::Grid grid = ap::Grid::from_movingai(path);
+    std::ifstream in(path + ".scen");
+    std::string line;
+    std::getline(in, line);
+    std::vector<std::pair<ap::Vec2, ap::Vec2>> qs;
+    while (std::getline(in, line)) {
+      std::stringstream ls(line);
+      std::string b, m;
+      int w, h, sx, sy, gx, gy;
+      ls >> b >> m >> w >> h >> sx >> sy >> gx >> gy;
+      if (!ls) continue;
+      qs.push_back({{sx + 0.5, h - 1 - sy + 0.5}, {gx + 0.5, h - 1 - gy + 0.5}});
+    }
+    if (quick && qs.size() > 200) qs.resize(200);
+    const double t0 = now_us();
+    ap::Planner cold(grid);
+    const double build = now_us() - t0;
+    std::vector<double> cq;
+    for (auto& [a, b] : qs) cq.push_back(cold.plan(a, b).query_us);
+    ap::Planner planner(grid);
+    const double warm = planner.warm_up();
+    std::vector<double> q;
+    for (auto& [a, b] : qs) q.push_back(planner.plan(a, b).query_us);
+    maps << name << "," << qs.size() << "," << build << "," << warm << "," << median(q) << "," << pct(q, 0.95) << "," << median(cq) << "\n";
+    std::printf("%-28s %5zu queries  build %7.1f ms  warm-up %8.1f ms  query median %8.1f us  p95 %8.1f us  (cold median %8.1f us)\n", name,
+                qs.size(), build / 1000, warm / 1000, median(q), pct(q, 0.95), median(cq));
+  }
+
+  // Changing maps: a 3x3 obstacle moves by one cell.
+  {
+    const int g = quick ? 256 : 1024;
+    ap::Grid grid = random_obstacles(g, g * g / 5, 99);
+    ap::Planner planner(grid);
+    planner.warm_up();
+    std::vector<double> upd;
+    for (int k = 0; k < 20; ++k) {
+      std::vector<ap::CellChange> ch;
+      const int x = 100 + 5 * k, y = 100 + 3 * k;
+      for (int dy = 0; dy < 3; ++dy)
+        for (int dx = 0; dx < 4; ++dx) ch.push_back({{x + dx, y + dy}, dx > 0, 1e9});
+      upd.push_back(planner.update(ch));
+    }
+    const double t0 = now_us();
+    ap::Planner rebuilt(grid);
+    const double rebuild = now_us() - t0;
+    const double rewarm = rebuilt.warm_up();
+    std::printf("== update on %dx%d: move a 3x3 obstacle one cell: update median %.1f us; rebuild %.1f ms (+ %.1f ms to re-warm): %.0fx faster than rebuild + re-warm\n",
+                g, g, median(upd), rebuild / 1000, rewarm / 1000, (rebuild + rewarm) / median(upd));
+    std::ofstream(out_dir + "/update.csv") << "g,update_median_us,rebuild_us,rewarm_us\n"
+                                           << g << "," << median(upd) << "," << rebuild << "," << rewarm << "\n";
+  }
+  std::printf("wrote %s/{fig2.csv,fig2.svg,scale.csv,maps.csv,update.csv}\n", out_dir.c_str());
+  return 0;
+}

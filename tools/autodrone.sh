@@ -1,0 +1,67 @@
+#!/usr/bin/env bash
+# AutoDrone's one entry point for a fresh Debian 12 machine.
+#   tools/autodrone.sh run    install what is missing, build, run the main job
+#   tools/autodrone.sh test   install what is missing, build (CI preset), run every test
+#   tools/autodrone.sh bench  install, build, run the benchmarks (figures, CSV, SVG in build/bench/)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+PACKAGES=(cmake ninja-build g++ pkg-config libeigen3-dev libbox2d-dev cyclonedds-dev cyclonedds-tools
+          libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libspdlog-dev libgtest-dev libgmock-dev libbenchmark-dev
+          libstb-dev libpolyclipping-dev)
+
+install_missing() {
+  local missing=()
+  for p in "${PACKAGES[@]}"; do
+    dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+  done
+  if ((${#missing[@]})); then
+    echo "== installing: ${missing[*]}"
+    local sudo=""
+    [ "$(id -u)" -eq 0 ] || sudo="sudo"
+    $sudo apt-get update -qq
+    DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}"
+  fi
+}
+
+build() {
+  local preset=$1
+  echo "== configure + build ($preset)"
+  cmake --preset "$preset" >/dev/null
+  cmake --build --preset "$preset" -j "$(nproc)"
+}
+
+cmd=${1:-run}
+case "$cmd" in
+  run)
+    install_missing
+    build dev
+    mkdir -p build/out
+    echo "== planner demo: paper figure 3(a) layout and a MovingAI map, SVGs in build/out/"
+    build/bin/autodrone-plan --map scenarios/maps/dao/den520d.map --from 12.5,140.5 --to 240.5,20.5 \
+      --svg build/out/den520d.svg
+    echo "== every query of dao/den520d.map.scen"
+    build/bin/autodrone-plan --map scenarios/maps/dao/den520d.map --scen scenarios/maps/dao/den520d.map.scen --json | tail -1
+    ;;
+  test)
+    install_missing
+    build ci
+    echo "== tests"
+    (cd build/ci && ctest --output-on-failure -j "$(nproc)" --timeout 900)
+    if [ "${AUTODRONE_SKIP_ASAN:-0}" != 1 ]; then
+      build asan
+      echo "== tests under ASan + UBSan"
+      (cd build/asan && ctest --output-on-failure -j "$(nproc)" --timeout 1800 -L planner)
+    fi
+    ;;
+  bench)
+    install_missing
+    build dev
+    mkdir -p build/bench
+    build/bin/autodrone-bench-planner --out build/bench "${@:2}"
+    ;;
+  *)
+    echo "usage: tools/autodrone.sh run|test|bench" >&2
+    exit 2
+    ;;
+esac

@@ -147,7 +147,7 @@ int main(int argc, char** argv) {
 
   std::ofstream fig(out_dir + "/fig2.csv");
   fig << "experiment,g,obstacles,method,build_us,query_us,total_us,length\n";
-  std::vector<Series> panel_a{{"paper method", "#d62728", {}}, {"fast method", "#1f77b4", {}}, {"paper (Jana & Jana 2022)", "#999999", {}}};
+  std::vector<Series> panel_a{{"paper method", "#d62728", {}}, {"fast method", "#1f77b4", {}}, {"paper (Jana and Jana, as published)", "#999999", {}}};
   std::vector<Series> panel_b = panel_a, panel_c = panel_a;
   const double paper_a[][2] = {{5, 0.009}, {10, 0.027}, {20, 0.076}, {30, 0.361}, {40, 1.135}, {50, 2.829}, {60, 6.907}, {70, 12.145}, {80, 22.809}};
   const double paper_b[][2] = {{5, 0.061}, {10, 0.024}, {20, 0.039}, {40, 0.032}, {80, 0.037}, {160, 0.043}};

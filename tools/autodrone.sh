@@ -37,8 +37,13 @@ case "$cmd" in
     install_missing
     build dev
     mkdir -p build/out
-    echo "== planner demo: paper figure 3(a) layout and a MovingAI map, SVGs in build/out/"
-    build/bin/autodrone-plan --map scenarios/maps/dao/den520d.map --from 12.5,140.5 --to 240.5,20.5 \
+    # Until the simulation lands, the main job is the planner: the paper's
+    # Fig. 3(a) layout with its method, then a long query on a game map.
+    echo "== the paper's Fig. 3(a) layout, paper method (SVG: build/out/fig3a.svg)"
+    build/bin/autodrone-plan --map scenarios/maps/paper/fig3a.txt --cell-size 3 --from 0,0 --to 18,12 \
+      --method paper --svg build/out/fig3a.svg
+    echo "== dao/den520d.map, fast method (SVG: build/out/den520d.svg)"
+    build/bin/autodrone-plan --map scenarios/maps/dao/den520d.map --from 244.5,254.5 --to 18.5,52.5 \
       --svg build/out/den520d.svg
     echo "== every query of dao/den520d.map.scen"
     build/bin/autodrone-plan --map scenarios/maps/dao/den520d.map --scen scenarios/maps/dao/den520d.map.scen --json | tail -1

@@ -32,7 +32,7 @@ std::string render_svg(const Grid& grid, const std::vector<SvgPath>& paths, cons
   os << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << iw << "\" height=\"" << ih << "\" viewBox=\"0 0 " << iw << " " << ih
      << "\">\n<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
   os << "<rect x=\"" << margin << "\" y=\"" << margin << "\" width=\"" << W * px << "\" height=\"" << H * px
-     << "\" fill=\"white\" stroke=\"black\" stroke-width=\"1\"/>\n<g fill=\"#9a9a9a\" stroke=\"none\">\n";
+     << "\" fill=\"white\" stroke=\"black\" stroke-width=\"1\"/>\n<g fill=\"#9a9a9a\" stroke=\"none\" shape-rendering=\"crispEdges\">\n";
   // Obstacle cells, merged into horizontal runs to keep the file small.
   for (int y = 0; y < H; ++y) {
     int x = 0;

@@ -88,6 +88,28 @@ Timing time_corner_to_corner(const ap::Grid& grid, ap::Method m, int repeats) {
   return t;
 }
 
+struct QueryFigures {
+  double build_us = 0, warm_up_us = 0, median_us = 0, p95_us = 0, cold_median_us = 0;
+};
+
+// The same queries on a fresh planner (caches filling as they go: "cold"),
+// then on a second planner after warm_up() built every edge.
+QueryFigures measure_queries(const ap::Grid& grid, const std::vector<std::pair<ap::Vec2, ap::Vec2>>& qs) {
+  QueryFigures f;
+  const double t0 = now_us();
+  ap::Planner cold(grid);
+  f.build_us = now_us() - t0;
+  std::vector<double> cq, q;
+  for (auto& [a, b] : qs) cq.push_back(cold.plan(a, b).query_us);
+  ap::Planner planner(grid);
+  f.warm_up_us = planner.warm_up();
+  for (auto& [a, b] : qs) q.push_back(planner.plan(a, b).query_us);
+  f.median_us = median(q);
+  f.p95_us = pct(q, 0.95);
+  f.cold_median_us = median(cq);
+  return f;
+}
+
 struct Series {
   std::string name, color;
   std::vector<std::pair<double, double>> points;  // x, milliseconds
@@ -203,19 +225,11 @@ int main(int argc, char** argv) {
       qs.push_back({{x0 + 0.5, y0 + 0.5}, {x1 + 0.5, y1 + 0.5}});
     }
     const long rss0 = peak_rss_kb();
-    const double t0 = now_us();
-    ap::Planner cold(grid);
-    const double build = now_us() - t0;
-    std::vector<double> cold_q;
-    for (auto& [a, b] : qs) cold_q.push_back(cold.plan(a, b).query_us);
-    ap::Planner planner(grid);
-    const double warm = planner.warm_up();
-    std::vector<double> q;
-    for (auto& [a, b] : qs) q.push_back(planner.plan(a, b).query_us);
+    const QueryFigures f = measure_queries(grid, qs);
     const long rss = peak_rss_kb() - rss0;
-    scale << g << "," << build << "," << warm << "," << median(q) << "," << pct(q, 0.95) << "," << median(cold_q) << "," << rss << "\n";
+    scale << g << "," << f.build_us << "," << f.warm_up_us << "," << f.median_us << "," << f.p95_us << "," << f.cold_median_us << "," << rss << "\n";
     std::printf("g=%4d  build %8.1f ms  warm-up %8.1f ms  query median %8.1f us  p95 %8.1f us  (cold cache: median %8.1f us)  peak RSS +%ld MB\n",
-                g, build / 1000, warm / 1000, median(q), pct(q, 0.95), median(cold_q), rss / 1024);
+                g, f.build_us / 1000, f.warm_up_us / 1000, f.median_us, f.p95_us, f.cold_median_us, rss / 1024);
   }
 
   // MovingAI maps with their .scen queries.
@@ -239,18 +253,10 @@ int main(int argc, char** argv) {
       qs.push_back({{sx + 0.5, h - 1 - sy + 0.5}, {gx + 0.5, h - 1 - gy + 0.5}});
     }
     if (quick && qs.size() > 200) qs.resize(200);
-    const double t0 = now_us();
-    ap::Planner cold(grid);
-    const double build = now_us() - t0;
-    std::vector<double> cq;
-    for (auto& [a, b] : qs) cq.push_back(cold.plan(a, b).query_us);
-    ap::Planner planner(grid);
-    const double warm = planner.warm_up();
-    std::vector<double> q;
-    for (auto& [a, b] : qs) q.push_back(planner.plan(a, b).query_us);
-    maps << name << "," << qs.size() << "," << build << "," << warm << "," << median(q) << "," << pct(q, 0.95) << "," << median(cq) << "\n";
+    const QueryFigures f = measure_queries(grid, qs);
+    maps << name << "," << qs.size() << "," << f.build_us << "," << f.warm_up_us << "," << f.median_us << "," << f.p95_us << "," << f.cold_median_us << "\n";
     std::printf("%-28s %5zu queries  build %7.1f ms  warm-up %8.1f ms  query median %8.1f us  p95 %8.1f us  (cold median %8.1f us)\n", name,
-                qs.size(), build / 1000, warm / 1000, median(q), pct(q, 0.95), median(cq));
+                qs.size(), f.build_us / 1000, f.warm_up_us / 1000, f.median_us, f.p95_us, f.cold_median_us);
   }
 
   // Changing maps: a 3x3 obstacle moves by one cell.

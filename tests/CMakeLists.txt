@@ -26,3 +26,9 @@ add_test(NAME cli.bad_inputs COMMAND ${CMAKE_COMMAND} -DPLAN=$<TARGET_FILE:autod
 # Dependency direction: the planner includes no Box2D and no DDS.
 add_test(NAME layering.planner_is_eigen_only COMMAND ${CMAKE_COMMAND} -DDIR=${PROJECT_SOURCE_DIR}/planner
          -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/layering_test.cmake)
+
+# The benchmark program stays runnable (figures are read from the full run, not asserted).
+if(AUTODRONE_BUILD_BENCH)
+  add_test(NAME bench.planner_smoke COMMAND autodrone-bench-planner --quick --repeats 1 --out ${CMAKE_CURRENT_BINARY_DIR}/bench-smoke)
+  set_tests_properties(bench.planner_smoke PROPERTIES LABELS bench TIMEOUT 600)
+endif()

@@ -12,14 +12,7 @@ namespace ap = autodrone::planner;
 
 namespace {
 
-ap::Grid random_grid(std::mt19937_64& rng, int w, int h, double density) {
-  ap::Grid g(w, h, 1.0);
-  std::bernoulli_distribution blocked(density);
-  for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x)
-      if (blocked(rng)) g.set(x, y, true);
-  return g;
-}
+using reference::random_grid;
 
 ap::Vec2 random_point(std::mt19937_64& rng, int w, int h) {
   std::uniform_int_distribution<int> kind(0, 2), X(0, w), Y(0, h);

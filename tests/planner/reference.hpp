@@ -8,12 +8,23 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <random>
 #include <vector>
 
 namespace reference {
 
 using autodrone::planner::Grid;
 using autodrone::planner::Vec2;
+
+/// A w x h grid of 1 m cells, each blocked with probability `density`.
+inline Grid random_grid(std::mt19937_64& rng, int w, int h, double density) {
+  Grid g(w, h, 1.0);
+  std::bernoulli_distribution blocked(density);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x)
+      if (blocked(rng)) g.set(x, y, true);
+  return g;
+}
 
 struct Map {
   int w = 0, h = 0;

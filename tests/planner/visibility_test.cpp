@@ -15,10 +15,7 @@ TEST(Visibility, SegmentFreeMatchesReference) {
   int tested = 0;
   for (int m = 0; m < 400; ++m) {
     const int w = 1 + int(10 * unit(rng)), h = 1 + int(10 * unit(rng));
-    ap::Grid g(w, h, 1.0);
-    for (int y = 0; y < h; ++y)
-      for (int x = 0; x < w; ++x)
-        if (unit(rng) < 0.4) g.set(x, y, true);
+    const ap::Grid g = reference::random_grid(rng, w, h, 0.4);
     const auto ref = reference::Map::from(g);
     for (bool squeeze : {true, false}) {
       const dt::Occupancy occ(g, squeeze);
@@ -42,10 +39,7 @@ TEST(Visibility, ScanReportsExactlyTheVisibleLatticePoints) {
   std::uniform_real_distribution<double> unit(0, 1);
   for (int m = 0; m < 300; ++m) {
     const int w = 1 + int(14 * unit(rng)), h = 1 + int(14 * unit(rng));
-    ap::Grid g(w, h, 1.0);
-    for (int y = 0; y < h; ++y)
-      for (int x = 0; x < w; ++x)
-        if (unit(rng) < 0.45) g.set(x, y, true);
+    const ap::Grid g = reference::random_grid(rng, w, h, 0.45);
     const auto ref = reference::Map::from(g);
     for (bool squeeze : {true, false}) {
       const dt::Occupancy occ(g, squeeze);

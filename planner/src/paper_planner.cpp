@@ -117,14 +117,12 @@ class PaperPlanner final : public PlannerImpl {
     const int W = occ_.width(), H = occ_.height();
     verts_.clear();
     target_.clear();
-    id_at_.assign(static_cast<std::size_t>(W + 1) * static_cast<std::size_t>(H + 1), -1);
     targets_ = 0;
     for (int Y = 0; Y <= H; ++Y)
       for (int X = 0; X <= W; ++X) {
         const bool corner = in_map_obstacle(X, Y) || in_map_obstacle(X - 1, Y) || in_map_obstacle(X - 1, Y - 1) ||
                             in_map_obstacle(X, Y - 1);
         if (!corner) continue;
-        id_at_[lattice(X, Y)] = static_cast<std::int32_t>(verts_.size());
         verts_.push_back({X, Y});
         const bool marked = occ_.quad_mask(X, Y) == 15;  // interior to a merged obstacle
         const bool t = !marked && !pinch_forbidden(X, Y);
@@ -133,7 +131,7 @@ class PaperPlanner final : public PlannerImpl {
       }
     adj_.assign(verts_.size(), {});
     edge_count_ = 0;
-    in_list_.assign(2 * id_at_.size(), 0);
+    in_list_.assign(2 * static_cast<std::size_t>(W + 1) * static_cast<std::size_t>(H + 1), 0);
     for (std::uint32_t s = 0; s < verts_.size(); ++s)
       if (target_[s]) sweep_from(s);
   }
@@ -244,7 +242,6 @@ class PaperPlanner final : public PlannerImpl {
   detail::Occupancy occ_;
   std::vector<Vertex> verts_;
   std::vector<std::uint8_t> target_;
-  std::vector<std::int32_t> id_at_;
   std::vector<std::vector<std::pair<std::uint32_t, double>>> adj_;
   std::size_t targets_ = 0, edge_count_ = 0;
   // Sweep scratch.

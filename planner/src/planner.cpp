@@ -40,30 +40,20 @@ std::string fmt_point(const Vec2& p) {
 
 }  // namespace
 
-namespace {
-struct Grids {
-  Grid original, search;
+struct Planner::State {
+  Grid original;  // as given
+  Grid search;    // inflated by the clearance
+  std::unique_ptr<PlannerImpl> engine;
 };
-// The facade's engine: the grids (as given, and inflated by the clearance)
-// beside the method's engine, so the public header names neither.
-class Engine final : public PlannerImpl {
- public:
-  Engine(const Grid& g, const PlannerDef& def) : grids{g, g.inflated(def.clearance_m)}, impl(make_impl(grids.search, def)) {}
-  void plan(detail::Pt a, detail::Pt b, PlanResult& out) override { impl->plan(a, b, out); }
-  void changed(const Grid& g, int x0, int y0, int x1, int y1) override { impl->changed(g, x0, y0, x1, y1); }
-  double warm_up() override { return impl->warm_up(); }
-  const detail::Occupancy& occupancy() const override { return impl->occupancy(); }
-  Grids grids;
-  std::unique_ptr<PlannerImpl> impl;
-};
-Engine& engine(const std::unique_ptr<PlannerImpl>& p) { return static_cast<Engine&>(*p); }
-}  // namespace
 
 Planner::Planner(const Grid& grid, PlannerDef def) : def_(def) {
   if (!(def.clearance_m >= 0) || !std::isfinite(def.clearance_m))
     throw MapError("clearance must be a finite number of metres >= 0");
   auto t0 = std::chrono::steady_clock::now();
-  impl_ = std::make_unique<Engine>(grid, def);
+  state_ = std::make_unique<State>();
+  state_->original = grid;
+  state_->search = grid.inflated(def.clearance_m);
+  state_->engine = make_impl(state_->search, def);
   build_us_ = detail::elapsed_us(t0);
 }
 
@@ -71,16 +61,16 @@ Planner::~Planner() = default;
 Planner::Planner(Planner&&) noexcept = default;
 Planner& Planner::operator=(Planner&&) noexcept = default;
 
-const Grid& Planner::grid() const { return engine(impl_).grids.original; }
-const Grid& Planner::search_grid() const { return engine(impl_).grids.search; }
+const Grid& Planner::grid() const { return state_->original; }
+const Grid& Planner::search_grid() const { return state_->search; }
 
-double Planner::warm_up() { return impl_->warm_up(); }
+double Planner::warm_up() { return state_->engine->warm_up(); }
 
 PlanResult Planner::plan(const Vec2& from, const Vec2& to) {
   auto t0 = std::chrono::steady_clock::now();
   PlanResult out;
   out.build_us = build_us_;
-  const Grids& g = engine(impl_).grids;
+  const State& g = *state_;
   const double p = g.search.cell_size();
   auto check = [&](const Vec2& pt, const char* name) -> bool {
     if (!std::isfinite(pt.x()) || !std::isfinite(pt.y())) {
@@ -93,12 +83,12 @@ PlanResult Planner::plan(const Vec2& from, const Vec2& to) {
       return false;
     }
     const detail::Pt c{pt.x() / p, pt.y() / p};
-    if (!impl_->occupancy().point_free(c)) {
-      detail::Occupancy plain(g.original, true);
-      if (!plain.point_free(c))
+    if (!state_->engine->occupancy().point_free(c)) {
+      // Word the reason by what the point fails: the map, the clearance, the squeeze.
+      if (!detail::point_in_free_cells(g.original, c, true))
         out.reason = std::string(name) + " " + fmt_point(pt) + " is inside an obstacle (cell " +
                      std::to_string(static_cast<int>(std::floor(c.x))) + ", " + std::to_string(static_cast<int>(std::floor(c.y))) + ")";
-      else if (def_.clearance_m > 0 && !detail::Occupancy(g.search, true).point_free(c))
+      else if (!detail::point_in_free_cells(g.search, c, true))
         out.reason = std::string(name) + " " + fmt_point(pt) + " is closer than the clearance " + std::to_string(def_.clearance_m) +
                      " m to an obstacle";
       else
@@ -120,7 +110,7 @@ PlanResult Planner::plan(const Vec2& from, const Vec2& to) {
   } else {
     out.waypoints.clear();
     PlanResult raw;
-    impl_->plan(s, d, raw);
+    state_->engine->plan(s, d, raw);
     out.status = raw.status;
     out.reason = raw.reason;
     out.vertices = raw.vertices;
@@ -146,7 +136,7 @@ PlanResult Planner::plan(const Vec2& from, const Vec2& to) {
 double Planner::update(std::span<const CellChange> changes) {
   auto t0 = std::chrono::steady_clock::now();
   if (changes.empty()) return 0.0;
-  Grids& g = engine(impl_).grids;
+  State& g = *state_;
   int x0 = g.original.width(), y0 = g.original.height(), x1 = -1, y1 = -1;
   for (const CellChange& c : changes) {
     if (!g.original.inside(c.cell.x, c.cell.y)) continue;
@@ -178,7 +168,7 @@ double Planner::update(std::span<const CellChange> changes) {
   } else {
     for (const CellChange& c : changes) g.search.set(c.cell.x, c.cell.y, c.blocked, c.height_m);
   }
-  impl_->changed(g.search, x0, y0, x1, y1);
+  state_->engine->changed(g.search, x0, y0, x1, y1);
   return detail::elapsed_us(t0);
 }
 

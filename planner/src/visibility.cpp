@@ -43,21 +43,7 @@ void Occupancy::rebuild_line(int Y) {
     if (is_pinch(X, Y)) p.push_back(X);
 }
 
-bool Occupancy::point_free(Pt p) const {
-  if (!(p.x >= 0 && p.y >= 0 && p.x <= w_ && p.y <= h_)) return false;
-  const int x0 = static_cast<int>(std::floor(p.x)), y0 = static_cast<int>(std::floor(p.y));
-  const bool on_x = p.x == x0, on_y = p.y == y0;
-  // The point belongs to every cell whose closed square contains it.
-  if (on_x && on_y) {
-    std::uint8_t m = quad_mask(x0, y0);
-    if (m == 15) return false;
-    if (!squeeze_ && is_pinch(x0, y0)) return false;
-    return true;
-  }
-  if (on_x) return !blocked(x0 - 1, y0) || !blocked(x0, y0);
-  if (on_y) return !blocked(x0, y0 - 1) || !blocked(x0, y0);
-  return !blocked(x0, y0);
-}
+bool Occupancy::point_free(Pt p) const { return point_in_free_cells(*this, p, squeeze_); }
 
 bool segment_free(const Occupancy& occ, Pt a, Pt b) {
   if (!occ.point_free(a) || !occ.point_free(b)) return false;

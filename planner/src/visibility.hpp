@@ -6,6 +6,7 @@
 
 #include "autodrone/planner/grid.hpp"
 
+#include <cmath>
 #include <cstdint>
 #include <span>
 #include <vector>
@@ -22,6 +23,12 @@ struct Run {
   int begin = 0;
   int end = 0;
 };
+
+/// True if p lies in a closed free cell of `cells` (anything with blocked(x, y),
+/// width() and height(), cells outside counting as blocked) and, without the
+/// squeeze, is not a point where blocked cells touch only diagonally.
+template <class Cells>
+bool point_in_free_cells(const Cells& cells, Pt p, bool allow_squeeze);
 
 /// Quadrant bits of the four cells around lattice point (X, Y).
 enum : std::uint8_t { kQ0 = 1, kQ1 = 2, kQ2 = 4, kQ3 = 8 };  // (X,Y), (X-1,Y), (X-1,Y-1), (X,Y-1)
@@ -85,6 +92,24 @@ struct ScanBox {
 /// boundary of the visible region, not its area.
 template <class Visit>
 ScanBox scan_visible(const Occupancy& occ, const LineNodes& nodes, Pt root, Visit&& visit);
+
+template <class Cells>
+bool point_in_free_cells(const Cells& cells, Pt p, bool allow_squeeze) {
+  if (!(p.x >= 0 && p.y >= 0 && p.x <= cells.width() && p.y <= cells.height())) return false;
+  const int x0 = static_cast<int>(std::floor(p.x)), y0 = static_cast<int>(std::floor(p.y));
+  const bool on_x = p.x == x0, on_y = p.y == y0;
+  // The point belongs to every cell whose closed square contains it.
+  if (on_x && on_y) {
+    const bool q0 = cells.blocked(x0, y0), q1 = cells.blocked(x0 - 1, y0), q2 = cells.blocked(x0 - 1, y0 - 1),
+               q3 = cells.blocked(x0, y0 - 1);
+    if (q0 && q1 && q2 && q3) return false;
+    const bool pinch = (q0 && q2 && !q1 && !q3) || (q1 && q3 && !q0 && !q2);
+    return allow_squeeze || !pinch;
+  }
+  if (on_x) return !cells.blocked(x0 - 1, y0) || !cells.blocked(x0, y0);
+  if (on_y) return !cells.blocked(x0, y0 - 1) || !cells.blocked(x0, y0);
+  return !cells.blocked(x0, y0);
+}
 
 }  // namespace autodrone::planner::detail
 

@@ -121,7 +121,6 @@ void scan_horizontal(const Occupancy& occ, const LineNodes& nodes, Pt r, int dir
   const auto& line = nodes.lines[static_cast<std::size_t>(Y)];
   // Walk unit pieces of the line y = Y from the root; a piece is passable if a
   // cell on either side of it is free.
-  double x = r.x;
   int c = dir > 0 ? static_cast<int>(std::floor(r.x)) : static_cast<int>(std::ceil(r.x)) - 1;
   box.y0 = std::min(box.y0, Y - 1);
   box.y1 = std::max(box.y1, Y + 1);
@@ -130,12 +129,10 @@ void scan_horizontal(const Occupancy& occ, const LineNodes& nodes, Pt r, int dir
     box.x1 = std::max(box.x1, c + 2);
     if (occ.blocked(c, Y - 1) && occ.blocked(c, Y)) break;
     int X = dir > 0 ? c + 1 : c;  // lattice point at the end of this piece
-    if (X == x) { c += dir; continue; }
     if (!occ.allow_squeeze() && occ.is_pinch(X, Y)) break;
     auto it = std::lower_bound(line.begin(), line.end(), X,
                                [](const std::pair<int, std::uint32_t>& n, int v) { return n.first < v; });
     if (it != line.end() && it->first == X) visit(it->second, X, Y);
-    x = X;
     c += dir;
   }
 }

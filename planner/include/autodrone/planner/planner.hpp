@@ -68,8 +68,6 @@ struct CellChange {
   double height_m = 1e9;
 };
 
-class PlannerImpl;  // method-specific engine
-
 /// A planner for one map. Not thread-safe: use one per thread (they are cheap to
 /// copy-construct from the same Grid).
 class Planner {
@@ -101,9 +99,10 @@ class Planner {
   double build_us() const { return build_us_; }
 
  private:
+  struct State;  // the grids and the method's engine
   PlannerDef def_;
   double build_us_ = 0.0;
-  std::unique_ptr<PlannerImpl> impl_;
+  std::unique_ptr<State> state_;
 };
 
 /// Checks that the polyline `path` (metres) stays in the closed free cells of

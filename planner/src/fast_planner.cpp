@@ -13,6 +13,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numbers>
 
 namespace autodrone::planner {
 namespace {
@@ -25,9 +26,20 @@ class FastPlanner final : public PlannerImpl {
     const int W = occ_.width(), H = occ_.height();
     node_at_.assign(static_cast<std::size_t>(W + 1) * static_cast<std::size_t>(H + 1), -1);
     nodes_.lines.resize(static_cast<std::size_t>(H) + 1);
+    // Two passes: count, size every array once, then append in lattice order
+    // (which is each line's x order).
+    std::size_t count = 0;
+    std::vector<std::size_t> per_line(static_cast<std::size_t>(H) + 1, 0);
     for (int Y = 0; Y <= H; ++Y)
       for (int X = 0; X <= W; ++X)
-        if (is_node(X, Y)) add_node(X, Y);
+        if (is_node(X, Y)) { ++count; ++per_line[static_cast<std::size_t>(Y)]; }
+    pos_.reserve(count); quad_.reserve(count); alive_.reserve(count); done_.reserve(count);
+    first_look_.reserve(count); box_.reserve(count); edges_.reserve(count);
+    for (int Y = 0; Y <= H; ++Y) {
+      nodes_.lines[static_cast<std::size_t>(Y)].reserve(per_line[static_cast<std::size_t>(Y)]);
+      for (int X = 0; X <= W; ++X)
+        if (is_node(X, Y)) add_node(X, Y, /*in_order=*/true);
+    }
   }
 
   const detail::Occupancy& occupancy() const override { return occ_; }
@@ -79,8 +91,6 @@ class FastPlanner final : public PlannerImpl {
       parent_.resize(n + 2);
       stamp_.resize(n + 2, 0);
       closed_.resize(n + 2, 0);
-      to_goal_.resize(n + 2);
-      goal_stamp_.resize(n + 2, 0);
     }
     ++query_;
     out.vertices = live_nodes_ + 2;
@@ -91,12 +101,6 @@ class FastPlanner final : public PlannerImpl {
       out.edges = edge_count_;
       return;
     }
-    // Nodes that see D (and are tangent there): the last leg of any path.
-    detail::scan_visible(occ_, nodes_, d, [&](std::uint32_t v, int X, int Y) {
-      if (!tangent(v, d.x - X, d.y - Y)) return;
-      to_goal_[v] = detail::dist({double(X), double(Y)}, d);
-      goal_stamp_[v] = query_;
-    });
     heap_.clear();
     auto relax = [&](std::uint32_t v, double gv, std::uint32_t from, Pt pv) {
       if (stamp_[v] == query_ && (closed_[v] == query_ || g_[v] <= gv)) return;
@@ -121,15 +125,26 @@ class FastPlanner final : public PlannerImpl {
       if (u == D) { reached = true; break; }
       ++out.expanded;
       const Pt pu = pos_[u];
-      if (goal_stamp_[u] == query_) relax(D, g_[u] + to_goal_[u], u, d);
-      if (!done_[u]) expand_edges(u);
       const Pt pp = parent_[u] == S ? s : pos_[parent_[u]];
-      for (std::uint32_t v : edges_[u]) {
-        if (closed_[v] == query_) continue;
-        const Pt pv = pos_[v];
-        if (!taut(u, pp, pu, pv)) continue;
-        relax(v, g_[u] + detail::dist(pu, pv), u, pv);
+      // The last leg: only from a node where turning towards D is taut.
+      if (closed_[D] != query_ && taut(u, pp, pu, d) && segment_free(occ_, pu, d)) relax(D, g_[u] + detail::dist(pu, d), u, d);
+      auto consider = [&](std::uint32_t v, Pt pv) {
+        if (closed_[v] != query_ && taut(u, pp, pu, pv)) relax(v, g_[u] + detail::dist(pu, pv), u, pv);
+      };
+      Pt from, to;
+      taut_wedge(u, pp, pu, from, to);
+      if (!done_[u] && first_look_[u] == 0) {
+        // First time this node is expanded: scan only the wedge a taut path can
+        // leave it by. A node expanded again gets its full, cached scan.
+        first_look_[u] = 1;
+        detail::scan_wedge(occ_, nodes_, pu, from, to, [&](std::uint32_t v, int X, int Y) {
+          const Pt pv{double(X), double(Y)};
+          if (tangent(v, X - pu.x, Y - pu.y)) consider(v, pv);
+        });
+        continue;
       }
+      if (!done_[u]) expand_edges(u);
+      for_each_edge_in_wedge(u, from, to, [&](std::uint32_t v) { consider(v, pos_[v]); });
     }
     out.edges = edge_count_;
     if (!reached) {
@@ -155,17 +170,20 @@ class FastPlanner final : public PlannerImpl {
     if (m == detail::kQ0 || m == detail::kQ1 || m == detail::kQ2 || m == detail::kQ3) return true;
     return occ_.allow_squeeze() && occ_.is_pinch(X, Y);
   }
-  void add_node(int X, int Y) {
+  // in_order: the caller appends in increasing x on each line (construction).
+  void add_node(int X, int Y, bool in_order = false) {
     const auto id = static_cast<std::uint32_t>(pos_.size());
     pos_.push_back({double(X), double(Y)});
     quad_.push_back(occ_.quad_mask(X, Y));
     alive_.push_back(1);
     done_.push_back(0);
+    first_look_.push_back(0);
     box_.push_back({});
     edges_.emplace_back();
     node_at_[lattice(X, Y)] = static_cast<std::int32_t>(id);
     auto& line = nodes_.lines[static_cast<std::size_t>(Y)];
-    line.insert(std::upper_bound(line.begin(), line.end(), std::make_pair(X, id)), {X, id});
+    if (in_order) line.emplace_back(X, id);
+    else line.insert(std::upper_bound(line.begin(), line.end(), std::make_pair(X, id)), {X, id});
     ++live_nodes_;
   }
   void drop_edges(std::uint32_t id) {
@@ -201,13 +219,60 @@ class FastPlanner final : public PlannerImpl {
     }
     return false;
   }
+  // The directions a taut path arriving at node u along pp -> pu can leave by:
+  // from straight on, turning towards one of u's obstacle cells, up to that
+  // cell's edge. For a convex corner that is at most 135 degrees; for a pinch
+  // point the union of the turns around its two cells is the free quadrant
+  // ahead. If the path cannot bend at u the wedge is the ray straight on and
+  // the result false.
+  bool taut_wedge(std::uint32_t u, Pt pp, Pt pu, Pt& from, Pt& to) const {
+    static constexpr double qx[4] = {1, -1, -1, 1}, qy[4] = {1, 1, -1, -1};
+    const Pt a{pu.x - pp.x, pu.y - pp.y};
+    from = a;
+    to = a;
+    bool any = false;
+    for (int q = 0; q < 4; ++q) {
+      if (!(quad_[u] & (1u << q))) continue;
+      const double side = a.x * qy[q] - a.y * qx[q];
+      // The cell's edges at u: clockwise and counter-clockwise of its diagonal.
+      if (side > 0) { to = {(qx[q] + qy[q]) / 2, (qy[q] - qx[q]) / 2}; any = true; }
+      if (side < 0) { from = {(qx[q] - qy[q]) / 2, (qy[q] + qx[q]) / 2}; any = true; }
+    }
+    return any;
+  }
+  static double angle_of(double dx, double dy) {
+    const double t = std::atan2(dy, dx);
+    return t < 0 ? t + 2 * std::numbers::pi : t;
+  }
+  // Cached edges in the closed wedge from -> to (counter-clockwise, < 180 deg).
+  // The angle range is widened a little: callers test tautness exactly.
+  template <class F>
+  void for_each_edge_in_wedge(std::uint32_t u, Pt from, Pt to, F&& f) const {
+    const auto& e = edges_[u];
+    constexpr double slack = 1e-9;
+    const double lo = angle_of(from.x, from.y) - slack, hi = angle_of(to.x, to.y) + slack;
+    auto first_at_least = [&](double a) {
+      return std::lower_bound(e.begin(), e.end(), a, [](const Edge& x, double v) { return x.angle < v; });
+    };
+    auto run = [&](auto b, auto end) {
+      for (; b != end; ++b) f(b->to);
+    };
+    if (lo <= hi && lo >= 0 && hi < 2 * std::numbers::pi) {
+      run(first_at_least(lo), std::upper_bound(e.begin(), e.end(), hi, [](double v, const Edge& x) { return v < x.angle; }));
+    } else {  // the wedge wraps through angle 0
+      const double l = lo < 0 ? lo + 2 * std::numbers::pi : lo, h = hi >= 2 * std::numbers::pi ? hi - 2 * std::numbers::pi : hi;
+      run(first_at_least(l), e.end());
+      run(e.begin(), std::upper_bound(e.begin(), e.end(), h, [](double v, const Edge& x) { return v < x.angle; }));
+    }
+  }
   void expand_edges(std::uint32_t u) {
     const Pt pu = pos_[u];
     auto& out = edges_[u];
     box_[u] = detail::scan_visible(occ_, nodes_, pu, [&](std::uint32_t v, int X, int Y) {
       const double dx = X - pu.x, dy = Y - pu.y;
-      if (tangent(u, dx, dy) && tangent(v, dx, dy)) out.push_back(v);
+      if (tangent(u, dx, dy) && tangent(v, dx, dy)) out.push_back({angle_of(dx, dy), v});
     });
+    std::sort(out.begin(), out.end(), [](const Edge& a, const Edge& b) { return a.angle < b.angle; });
     done_[u] = 1;
     edge_count_ += out.size();
   }
@@ -216,13 +281,17 @@ class FastPlanner final : public PlannerImpl {
   detail::LineNodes nodes_;
   std::vector<std::int32_t> node_at_;
   std::vector<Pt> pos_;
-  std::vector<std::uint8_t> quad_, alive_, done_;
+  std::vector<std::uint8_t> quad_, alive_, done_, first_look_;
   std::vector<detail::ScanBox> box_;
-  std::vector<std::vector<std::uint32_t>> edges_;
+  struct Edge {
+    double angle;  // direction from the node, radians in [0, 2 pi)
+    std::uint32_t to;
+  };
+  std::vector<std::vector<Edge>> edges_;  // sorted by angle
   std::size_t edge_count_ = 0, live_nodes_ = 0;
   // Per-query scratch, sized to the node count and reused (generation stamps).
-  std::vector<double> g_, to_goal_;
-  std::vector<std::uint32_t> parent_, stamp_, closed_, goal_stamp_;
+  std::vector<double> g_;
+  std::vector<std::uint32_t> parent_, stamp_, closed_;
   std::uint32_t query_ = 0;
   detail::MinHeap heap_;
 };

@@ -10,15 +10,17 @@ Occupancy::Occupancy(const Grid& grid, bool allow_squeeze)
   cells_.assign(stride_ * (static_cast<std::size_t>(h_) + 2), 1);
   runs_.resize(static_cast<std::size_t>(h_));
   pinches_.resize(static_cast<std::size_t>(h_) + 1);
+  masks_.assign(static_cast<std::size_t>(w_ + 1) * static_cast<std::size_t>(h_ + 1), 0);
   refresh(grid, 0, h_ - 1);
 }
 
 void Occupancy::refresh(const Grid& grid, int y0, int y1) {
   y0 = std::max(0, y0);
   y1 = std::min(h_ - 1, y1);
-  for (int y = y0; y <= y1; ++y)
-    for (int x = 0; x < w_; ++x)
-      cells_[static_cast<std::size_t>(y + 1) * stride_ + static_cast<std::size_t>(x + 1)] = grid.blocked(x, y) ? 1 : 0;
+  for (int y = y0; y <= y1; ++y) {
+    std::uint8_t* row = &cells_[static_cast<std::size_t>(y + 1) * stride_ + 1];
+    for (int x = 0; x < w_; ++x) row[x] = grid.blocked(x, y) ? 1 : 0;
+  }
   for (int y = y0; y <= y1; ++y) rebuild_row(y);
   for (int Y = y0; Y <= y1 + 1; ++Y) rebuild_line(Y);
 }
@@ -37,10 +39,16 @@ void Occupancy::rebuild_row(int row) {
 }
 
 void Occupancy::rebuild_line(int Y) {
+  const std::uint8_t* above = &cells_[static_cast<std::size_t>(Y + 1) * stride_];  // cells (X-1.., Y)
+  const std::uint8_t* below = &cells_[static_cast<std::size_t>(Y) * stride_];      // cells (X-1.., Y-1)
+  std::uint8_t* masks = &masks_[static_cast<std::size_t>(Y) * static_cast<std::size_t>(w_ + 1)];
   auto& p = pinches_[static_cast<std::size_t>(Y)];
   p.clear();
-  for (int X = 1; X < w_; ++X)
+  for (int X = 0; X <= w_; ++X) {
+    // Padded index X + 1 is cell X, index X is cell X - 1.
+    masks[X] = static_cast<std::uint8_t>(above[X + 1] * kQ0 | above[X] * kQ1 | below[X] * kQ2 | below[X + 1] * kQ3);
     if (is_pinch(X, Y)) p.push_back(X);
+  }
 }
 
 bool Occupancy::point_free(Pt p) const { return point_in_free_cells(*this, p, squeeze_); }
@@ -49,52 +57,50 @@ bool segment_free(const Occupancy& occ, Pt a, Pt b) {
   if (!occ.point_free(a) || !occ.point_free(b)) return false;
   const double dx = b.x - a.x, dy = b.y - a.y;
   if (dx == 0 && dy == 0) return true;
-  // Parameters t where the segment crosses grid lines, merged in order; each
-  // open piece between two of them lies inside one cell or along one edge.
-  auto crossings = [](double from, double d, std::vector<double>& out) {
-    out.clear();
-    if (d == 0) return;
-    double lo = std::min(from, from + d), hi = std::max(from, from + d);
-    for (double k = std::floor(lo) + 1; k < hi; k += 1) out.push_back((k - from) / d);
-    if (d < 0) std::reverse(out.begin(), out.end());
-  };
-  thread_local std::vector<double> tx, ty, ts;
-  crossings(a.x, dx, tx);
-  crossings(a.y, dy, ty);
-  ts.clear();
-  ts.push_back(0);
-  std::merge(tx.begin(), tx.end(), ty.begin(), ty.end(), std::back_inserter(ts));
-  ts.push_back(1);
-  const bool vertical_on_line = dx == 0 && a.x == std::floor(a.x);
-  const bool horizontal_on_line = dy == 0 && a.y == std::floor(a.y);
-  for (std::size_t i = 0; i + 1 < ts.size(); ++i) {
-    if (ts[i + 1] <= ts[i]) continue;
-    const double t = 0.5 * (ts[i] + ts[i + 1]);
-    const double mx = a.x + t * dx, my = a.y + t * dy;
-    const int cx = static_cast<int>(std::floor(mx)), cy = static_cast<int>(std::floor(my));
-    if (vertical_on_line) {
-      const int X = static_cast<int>(a.x);
-      if (occ.blocked(X - 1, cy) && occ.blocked(X, cy)) return false;
-    } else if (horizontal_on_line) {
-      const int Y = static_cast<int>(a.y);
-      if (occ.blocked(cx, Y - 1) && occ.blocked(cx, Y)) return false;
-    } else if (occ.blocked(cx, cy)) {
-      return false;
+  const bool squeeze = occ.allow_squeeze();
+  if (dx == 0 && a.x == std::floor(a.x)) {  // along a vertical grid line
+    const int X = static_cast<int>(a.x);
+    const double lo = std::min(a.y, b.y), hi = std::max(a.y, b.y);
+    for (int y = static_cast<int>(std::floor(lo)); y < hi; ++y) {
+      if (occ.blocked(X - 1, y) && occ.blocked(X, y)) return false;
+      if (!squeeze && y > lo && occ.is_pinch(X, y)) return false;
     }
+    return true;
   }
-  if (!occ.allow_squeeze()) {
-    // Lattice points on the segment must not be pinch points.
-    for (double t : tx) {
-      const double X = std::round(a.x + t * dx), Y = std::round(a.y + t * dy);
-      if ((X - a.x) * dy - (Y - a.y) * dx == 0 && occ.is_pinch(static_cast<int>(X), static_cast<int>(Y))) return false;
+  if (dy == 0 && a.y == std::floor(a.y)) {  // along a horizontal grid line
+    const int Y = static_cast<int>(a.y);
+    const double lo = std::min(a.x, b.x), hi = std::max(a.x, b.x);
+    for (int x = static_cast<int>(std::floor(lo)); x < hi; ++x) {
+      if (occ.blocked(x, Y - 1) && occ.blocked(x, Y)) return false;
+      if (!squeeze && x > lo && occ.is_pinch(x, Y)) return false;
     }
-    if (dx == 0 && a.x == std::floor(a.x))
-      for (double t : ty) {
-        const double Y = std::round(a.y + t * dy);
-        if (occ.is_pinch(static_cast<int>(a.x), static_cast<int>(Y))) return false;
-      }
+    return true;
   }
-  return true;
+  // Walk the cells the open segment passes through, in order, stopping at the
+  // first blocked one. Crossing parameters of the next vertical and horizontal
+  // grid lines advance in step; each open piece between two of them lies inside
+  // one cell, found from the piece's midpoint.
+  const int sx = dx > 0 ? 1 : -1, sy = dy > 0 ? 1 : -1;
+  double nx = dx > 0 ? std::floor(a.x) + 1 : std::ceil(a.x) - 1;  // next vertical line
+  double ny = dy > 0 ? std::floor(a.y) + 1 : std::ceil(a.y) - 1;  // next horizontal line
+  double t = 0;
+  for (;;) {
+    const double tx = dx != 0 ? (nx - a.x) / dx : 2.0, ty = dy != 0 ? (ny - a.y) / dy : 2.0;
+    const double tn = std::min({tx, ty, 1.0});
+    if (tn > t) {
+      const double tm = 0.5 * (t + tn);
+      if (occ.blocked(static_cast<int>(std::floor(a.x + tm * dx)), static_cast<int>(std::floor(a.y + tm * dy)))) return false;
+    }
+    if (tn >= 1.0) return true;
+    if (!squeeze && tx == ty) {
+      // Through a lattice point (equal rationals divide to equal doubles): the pinch rule.
+      const double Y = std::round(a.y + tx * dy);
+      if ((nx - a.x) * dy - (Y - a.y) * dx == 0 && occ.is_pinch(static_cast<int>(nx), static_cast<int>(Y))) return false;
+    }
+    if (tx <= ty) nx += sx;
+    if (ty <= tx) ny += sy;
+    t = tn;
+  }
 }
 
 }  // namespace autodrone::planner::detail

@@ -43,10 +43,10 @@ class Occupancy {
   int height() const { return h_; }
   bool allow_squeeze() const { return squeeze_; }
   bool blocked(int x, int y) const { return cells_[static_cast<std::size_t>(y + 1) * stride_ + static_cast<std::size_t>(x + 1)] != 0; }
-  /// Which of the four cells around lattice point (X, Y) are blocked (kQ* bits).
+  /// Which of the four cells around lattice point (X, Y) are blocked (kQ* bits),
+  /// 0 <= X <= width, 0 <= Y <= height.
   std::uint8_t quad_mask(int X, int Y) const {
-    return static_cast<std::uint8_t>((blocked(X, Y) ? kQ0 : 0) | (blocked(X - 1, Y) ? kQ1 : 0) |
-                                     (blocked(X - 1, Y - 1) ? kQ2 : 0) | (blocked(X, Y - 1) ? kQ3 : 0));
+    return masks_[static_cast<std::size_t>(Y) * static_cast<std::size_t>(w_ + 1) + static_cast<std::size_t>(X)];
   }
   /// Blocked cells touch only diagonally at (X, Y).
   bool is_pinch(int X, int Y) const {
@@ -69,6 +69,7 @@ class Occupancy {
   std::size_t stride_ = 0;
   bool squeeze_ = true;
   std::vector<std::uint8_t> cells_;
+  std::vector<std::uint8_t> masks_;  // quad_mask per lattice point
   std::vector<std::vector<Run>> runs_;
   std::vector<std::vector<int>> pinches_;
 };
@@ -92,6 +93,12 @@ struct ScanBox {
 /// boundary of the visible region, not its area.
 template <class Visit>
 ScanBox scan_visible(const Occupancy& occ, const LineNodes& nodes, Pt root, Visit&& visit);
+
+/// Like scan_visible, restricted to the directions in the closed wedge turning
+/// counter-clockwise from `from` to `to` (both non-zero, and
+/// less than 180 degrees apart). Nodes on the wedge's edges are reported.
+template <class Visit>
+void scan_wedge(const Occupancy& occ, const LineNodes& nodes, Pt root, Pt from, Pt to, Visit&& visit);
 
 template <class Cells>
 bool point_in_free_cells(const Cells& cells, Pt p, bool allow_squeeze) {

@@ -33,11 +33,11 @@ inline bool cone_contains(const Cone& c, Slope s) {
 }
 
 template <class Visit>
-void scan_half(const Occupancy& occ, const LineNodes& nodes, Pt r, int dir, Visit& visit, ScanBox& box,
+void scan_half(const Occupancy& occ, const LineNodes& nodes, Pt r, int dir, const Cone& start, Visit& visit, ScanBox& box,
                std::vector<Cone>& cones, std::vector<Cone>& next) {
   const int H = occ.height();
   cones.clear();
-  cones.push_back(Cone{});
+  cones.push_back(start);
   int j = dir > 0 ? static_cast<int>(std::floor(r.y)) : static_cast<int>(std::ceil(r.y)) - 1;
   while (!cones.empty() && j >= 0 && j < H) {
     const double ylo = dir > 0 ? std::max(r.y, static_cast<double>(j)) : std::min(r.y, static_cast<double>(j + 1));
@@ -124,15 +124,21 @@ void scan_horizontal(const Occupancy& occ, const LineNodes& nodes, Pt r, int dir
   int c = dir > 0 ? static_cast<int>(std::floor(r.x)) : static_cast<int>(std::ceil(r.x)) - 1;
   box.y0 = std::min(box.y0, Y - 1);
   box.y1 = std::max(box.y1, Y + 1);
+  // Nodes ahead of the root on this line, nearest first.
+  auto fwd = std::upper_bound(line.begin(), line.end(), r.x, [](double x, const std::pair<int, std::uint32_t>& n) { return x < n.first; });
+  auto back = std::make_reverse_iterator(std::lower_bound(line.begin(), line.end(), r.x,
+                                                          [](const std::pair<int, std::uint32_t>& n, double x) { return n.first < x; }));
   while (c >= 0 && c < occ.width()) {
     box.x0 = std::min(box.x0, c - 1);
     box.x1 = std::max(box.x1, c + 2);
     if (occ.blocked(c, Y - 1) && occ.blocked(c, Y)) break;
-    int X = dir > 0 ? c + 1 : c;  // lattice point at the end of this piece
+    const int X = dir > 0 ? c + 1 : c;  // lattice point at the end of this piece
     if (!occ.allow_squeeze() && occ.is_pinch(X, Y)) break;
-    auto it = std::lower_bound(line.begin(), line.end(), X,
-                               [](const std::pair<int, std::uint32_t>& n, int v) { return n.first < v; });
-    if (it != line.end() && it->first == X) visit(it->second, X, Y);
+    if (dir > 0) {
+      if (fwd != line.end() && fwd->first == X) visit(fwd->second, X, Y), ++fwd;
+    } else {
+      if (back != line.rend() && back->first == X) visit(back->second, X, Y), ++back;
+    }
     c += dir;
   }
 }
@@ -142,13 +148,45 @@ ScanBox scan_visible(const Occupancy& occ, const LineNodes& nodes, Pt root, Visi
   thread_local std::vector<Cone> cones, next;
   ScanBox box{static_cast<int>(std::floor(root.x)) - 1, static_cast<int>(std::floor(root.y)) - 1,
               static_cast<int>(std::ceil(root.x)) + 1, static_cast<int>(std::ceil(root.y)) + 1};
-  scan_half(occ, nodes, root, +1, visit, box, cones, next);
-  scan_half(occ, nodes, root, -1, visit, box, cones, next);
+  scan_half(occ, nodes, root, +1, Cone{}, visit, box, cones, next);
+  scan_half(occ, nodes, root, -1, Cone{}, visit, box, cones, next);
   if (root.y == std::floor(root.y)) {
     scan_horizontal(occ, nodes, root, +1, visit, box);
     scan_horizontal(occ, nodes, root, -1, visit, box);
   }
   return box;
+}
+
+template <class Visit>
+void scan_wedge(const Occupancy& occ, const LineNodes& nodes, Pt root, Pt from, Pt to, Visit&& visit) {
+  thread_local std::vector<Cone> cones, next;
+  ScanBox box{};
+  auto in_wedge = [&](double x, double y) {
+    const double c1 = from.x * y - from.y * x, c2 = x * to.y - y * to.x;
+    if (c1 < 0 || c2 < 0) return false;
+    // Collinear with an edge counts only in that edge's direction, not opposite it.
+    if (c1 == 0 && from.x * x + from.y * y < 0) return false;
+    if (c2 == 0 && to.x * x + to.y * y < 0) return false;
+    return true;
+  };
+  // Upper half: slope u = dx/dy falls as the angle grows, so `from` bounds it above.
+  if (from.y > 0 || to.y > 0 || in_wedge(0, 1)) {
+    Cone c;
+    if (from.y > 0) { c.hi = {from.x, from.y}; c.hi_open = false; }
+    if (to.y > 0) { c.lo = {to.x, to.y}; c.lo_open = false; }
+    scan_half(occ, nodes, root, +1, c, visit, box, cones, next);
+  }
+  // Lower half: slope u = dx/|dy| grows with the angle, so `from` bounds it below.
+  if (from.y < 0 || to.y < 0 || in_wedge(0, -1)) {
+    Cone c;
+    if (from.y < 0) { c.lo = {from.x, -from.y}; c.lo_open = false; }
+    if (to.y < 0) { c.hi = {to.x, -to.y}; c.hi_open = false; }
+    scan_half(occ, nodes, root, -1, c, visit, box, cones, next);
+  }
+  if (root.y == std::floor(root.y)) {
+    if (in_wedge(1, 0)) scan_horizontal(occ, nodes, root, +1, visit, box);
+    if (in_wedge(-1, 0)) scan_horizontal(occ, nodes, root, -1, visit, box);
+  }
 }
 
 }  // namespace autodrone::planner::detail

@@ -19,14 +19,20 @@ TEST(FastPlanner, EdgesAreBuiltLazilyAndCached) {
   for (int y = 4; y < 60; y += 6)
     for (int x = 4; x < 60; x += 6) grid.set(x, y, true);
   ap::Planner planner(grid);
+  // First expansion of a corner scans only its taut wedge and caches nothing;
+  // the second expansion builds and caches its full edge list.
   const ap::PlanResult first = planner.plan({0.5, 0.5}, {63.5, 40.5});
   ASSERT_TRUE(first.found());
-  const ap::PlanResult again = planner.plan({0.5, 0.5}, {63.5, 40.5});
-  EXPECT_EQ(again.edges, first.edges);  // nothing new to build
-  EXPECT_EQ(again.length, first.length);
+  EXPECT_EQ(first.edges, 0u);
+  const ap::PlanResult second = planner.plan({0.5, 0.5}, {63.5, 40.5});
+  EXPECT_GT(second.edges, 0u);
+  const ap::PlanResult third = planner.plan({0.5, 0.5}, {63.5, 40.5});
+  EXPECT_EQ(third.edges, second.edges);  // nothing new to build
+  EXPECT_EQ(second.length, first.length);
+  EXPECT_EQ(third.length, first.length);
   planner.warm_up();
   const ap::PlanResult warm = planner.plan({0.5, 0.5}, {63.5, 40.5});
-  EXPECT_GE(warm.edges, first.edges);
+  EXPECT_GE(warm.edges, third.edges);
   EXPECT_EQ(warm.length, first.length);
 }
 

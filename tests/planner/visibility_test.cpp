@@ -66,3 +66,47 @@ TEST(Visibility, ScanReportsExactlyTheVisibleLatticePoints) {
     }
   }
 }
+
+TEST(Visibility, WedgeScanReportsTheVisiblePointsInsideTheWedge) {
+  std::mt19937_64 rng(8);
+  std::uniform_real_distribution<double> unit(0, 1);
+  std::uniform_int_distribution<int> comp(-3, 3);
+  int reported = 0;
+  for (int m = 0; m < 300; ++m) {
+    const int w = 1 + int(14 * unit(rng)), h = 1 + int(14 * unit(rng));
+    const ap::Grid g = reference::random_grid(rng, w, h, 0.35);
+    const auto ref = reference::Map::from(g);
+    const dt::Occupancy occ(g, true);
+    dt::LineNodes nodes;
+    nodes.lines.resize(static_cast<std::size_t>(h) + 1);
+    for (int Y = 0; Y <= h; ++Y)
+      for (int X = 0; X <= w; ++X) nodes.lines[Y].push_back({X, static_cast<std::uint32_t>(Y * (w + 1) + X)});
+    for (int q = 0; q < 6; ++q) {
+      const ap::Vec2 root(std::floor(unit(rng) * (w + 1)), std::floor(unit(rng) * (h + 1)));
+      if (!reference::point_free(ref, root, true)) continue;
+      // A wedge of at most 180 degrees between two small integer directions.
+      dt::Pt from{double(comp(rng)), double(comp(rng))}, to{double(comp(rng)), double(comp(rng))};
+      if ((from.x == 0 && from.y == 0) || (to.x == 0 && to.y == 0)) continue;
+      const double span = from.x * to.y - from.y * to.x;
+      if (span < 0 || (span == 0 && from.x * to.x + from.y * to.y < 0)) continue;
+      std::set<std::uint32_t> seen;
+      dt::scan_wedge(occ, nodes, {root.x(), root.y()}, from, to, [&](std::uint32_t id, int, int) {
+        ASSERT_TRUE(seen.insert(id).second) << "reported twice";
+      });
+      for (int Y = 0; Y <= h; ++Y)
+        for (int X = 0; X <= w; ++X) {
+          if (X == root.x() && Y == root.y()) continue;
+          const double vx = X - root.x(), vy = Y - root.y();
+          const double c1 = from.x * vy - from.y * vx, c2 = vx * to.y - vy * to.x;
+          const bool inside = c1 >= 0 && c2 >= 0 && !(c1 == 0 && from.x * vx + from.y * vy < 0) &&
+                              !(c2 == 0 && to.x * vx + to.y * vy < 0);
+          const bool want = inside && reference::segment_free(ref, root, ap::Vec2(X, Y), true);
+          ASSERT_EQ(seen.count(static_cast<std::uint32_t>(Y * (w + 1) + X)) == 1, want)
+              << "map " << m << " root (" << root.x() << "," << root.y() << ") point (" << X << "," << Y << ") wedge (" << from.x
+              << "," << from.y << ")->(" << to.x << "," << to.y << ")";
+          reported += want;
+        }
+    }
+  }
+  EXPECT_GT(reported, 1000);
+}

@@ -131,7 +131,7 @@ class PaperPlanner final : public PlannerImpl {
       }
     adj_.assign(verts_.size(), {});
     edge_count_ = 0;
-    in_list_.assign(2 * static_cast<std::size_t>(W + 1) * static_cast<std::size_t>(H + 1), 0);
+    slot_.assign(2 * static_cast<std::size_t>(W + 1) * static_cast<std::size_t>(H + 1), 0);
     for (std::uint32_t s = 0; s < verts_.size(); ++s)
       if (target_[s]) sweep_from(s);
   }
@@ -162,21 +162,20 @@ class PaperPlanner final : public PlannerImpl {
     for (std::uint32_t v = 0; v < verts_.size(); ++v) {
       const Vertex& p = verts_[v];
       if (p.x < s.x || (p.x == s.x && p.y == s.y)) continue;
-      order_.push_back(v);
+      const int dx = p.x - s.x, dy = p.y - s.y;
+      // Decreasing slope = decreasing pseudo-angle dy / (dx + |dy|) in [-1, 1];
+      // collinear lattice points share the same rational, hence the same double.
+      order_.push_back({-double(dy) / (dx + std::abs(dy)), dx * dx + dy * dy, v});
     }
-    // Decreasing slope: straight up first, then clockwise; ties nearer first.
-    std::sort(order_.begin(), order_.end(), [&](std::uint32_t a, std::uint32_t b) {
-      const int ax = verts_[a].x - s.x, ay = verts_[a].y - s.y, bx = verts_[b].x - s.x, by = verts_[b].y - s.y;
-      const int ca = sweep_class(ax, ay), cb = sweep_class(bx, by);
-      if (ca != cb) return ca < cb;
-      const long long c = cross(ax, ay, bx, by);
-      if (c != 0) return c < 0;
-      return ax * ax + ay * ay < bx * bx + by * by;
+    // Straight up first, then clockwise; ties nearer first.
+    std::sort(order_.begin(), order_.end(), [](const SweepEvent& a, const SweepEvent& b) {
+      return a.key != b.key ? a.key < b.key : a.dist2 < b.dist2;
     });
     critical_.clear();
     int group_dx = 0, group_dy = 0, group_class = -1;
     bool group_pinched = false;
-    for (std::uint32_t v : order_) {
+    for (const SweepEvent& ev : order_) {
+      const std::uint32_t v = ev.vertex;
       const Vertex p = verts_[v];
       const int dx = p.x - s.x, dy = p.y - s.y;
       const int cls = sweep_class(dx, dy);
@@ -194,14 +193,19 @@ class PaperPlanner final : public PlannerImpl {
       for_each_edge(p, [&](Vertex w, std::size_t e) {
         if (w.x < s.x || (w.x == s.x && w.y == s.y)) return;
         const long long o = cross(dx, dy, w.x - s.x, w.y - s.y);
-        if (o < 0 && !in_list_[e]) { in_list_[e] = 1; critical_.push_back(e); }
-        else if (o > 0 && in_list_[e]) {
-          in_list_[e] = 0;
-          critical_.erase(std::find(critical_.begin(), critical_.end(), e));
+        if (o < 0 && !slot_[e]) {
+          critical_.push_back(e);
+          slot_[e] = static_cast<std::uint32_t>(critical_.size());  // position + 1
+        } else if (o > 0 && slot_[e]) {
+          const std::size_t at = slot_[e] - 1;  // swap with the last, then pop
+          critical_[at] = critical_.back();
+          slot_[critical_[at]] = static_cast<std::uint32_t>(at + 1);
+          critical_.pop_back();
+          slot_[e] = 0;
         }
       });
     }
-    for (std::size_t e : critical_) in_list_[e] = 0;
+    for (std::size_t e : critical_) slot_[e] = 0;
   }
 
   bool visible(const Vertex& s, const Vertex& t, bool group_pinched) const {
@@ -245,9 +249,14 @@ class PaperPlanner final : public PlannerImpl {
   std::vector<std::vector<std::pair<std::uint32_t, double>>> adj_;
   std::size_t targets_ = 0, edge_count_ = 0;
   // Sweep scratch.
-  std::vector<std::uint32_t> order_;
-  std::vector<std::size_t> critical_;
-  std::vector<std::uint8_t> in_list_;
+  struct SweepEvent {
+    double key;      // pseudo-angle, increasing clockwise from straight up
+    long long dist2; // squared distance from the source, for ties
+    std::uint32_t vertex;
+  };
+  std::vector<SweepEvent> order_;
+  std::vector<std::size_t> critical_;  // L_cr
+  std::vector<std::uint32_t> slot_;    // per edge: position in L_cr + 1, or 0
 };
 
 }  // namespace

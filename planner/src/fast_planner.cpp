@@ -13,7 +13,6 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <numbers>
 
 namespace autodrone::planner {
 namespace {
@@ -240,29 +239,35 @@ class FastPlanner final : public PlannerImpl {
     }
     return any;
   }
-  static double angle_of(double dx, double dy) {
-    const double t = std::atan2(dy, dx);
-    return t < 0 ? t + 2 * std::numbers::pi : t;
+  // Pseudo-angle in [0, 4), increasing counter-clockwise from +x: monotone in
+  // the true angle and free of trigonometry.
+  static float diamond(double dx, double dy) {
+    double d;
+    if (dy >= 0) d = dx >= 0 ? dy / (dx + dy) : 1 - dx / (-dx + dy);
+    else d = dx < 0 ? 2 - dy / (-dx - dy) : 3 + dx / (dx - dy);
+    return static_cast<float>(d);
   }
   // Cached edges in the closed wedge from -> to (counter-clockwise, < 180 deg).
-  // The angle range is widened a little: callers test tautness exactly.
+  // The key range is widened past float rounding: callers test tautness exactly.
   template <class F>
   void for_each_edge_in_wedge(std::uint32_t u, Pt from, Pt to, F&& f) const {
     const auto& e = edges_[u];
-    constexpr double slack = 1e-9;
-    const double lo = angle_of(from.x, from.y) - slack, hi = angle_of(to.x, to.y) + slack;
-    auto first_at_least = [&](double a) {
-      return std::lower_bound(e.begin(), e.end(), a, [](const Edge& x, double v) { return x.angle < v; });
+    constexpr float slack = 1e-5f;
+    const float lo = diamond(from.x, from.y) - slack, hi = diamond(to.x, to.y) + slack;
+    auto first_at_least = [&](float a) {
+      return std::lower_bound(e.begin(), e.end(), a, [](const Edge& x, float v) { return x.key < v; });
+    };
+    auto first_above = [&](float a) {
+      return std::upper_bound(e.begin(), e.end(), a, [](float v, const Edge& x) { return v < x.key; });
     };
     auto run = [&](auto b, auto end) {
       for (; b != end; ++b) f(b->to);
     };
-    if (lo <= hi && lo >= 0 && hi < 2 * std::numbers::pi) {
-      run(first_at_least(lo), std::upper_bound(e.begin(), e.end(), hi, [](double v, const Edge& x) { return v < x.angle; }));
-    } else {  // the wedge wraps through angle 0
-      const double l = lo < 0 ? lo + 2 * std::numbers::pi : lo, h = hi >= 2 * std::numbers::pi ? hi - 2 * std::numbers::pi : hi;
-      run(first_at_least(l), e.end());
-      run(e.begin(), std::upper_bound(e.begin(), e.end(), h, [](double v, const Edge& x) { return v < x.angle; }));
+    if (lo <= hi && lo >= 0 && hi < 4) {
+      run(first_at_least(lo), first_above(hi));
+    } else {  // the wedge wraps through +x
+      run(first_at_least(lo < 0 ? lo + 4 : lo), e.end());
+      run(e.begin(), first_above(hi >= 4 ? hi - 4 : hi));
     }
   }
   void expand_edges(std::uint32_t u) {
@@ -270,9 +275,9 @@ class FastPlanner final : public PlannerImpl {
     auto& out = edges_[u];
     box_[u] = detail::scan_visible(occ_, nodes_, pu, [&](std::uint32_t v, int X, int Y) {
       const double dx = X - pu.x, dy = Y - pu.y;
-      if (tangent(u, dx, dy) && tangent(v, dx, dy)) out.push_back({angle_of(dx, dy), v});
+      if (tangent(u, dx, dy) && tangent(v, dx, dy)) out.push_back({diamond(dx, dy), v});
     });
-    std::sort(out.begin(), out.end(), [](const Edge& a, const Edge& b) { return a.angle < b.angle; });
+    std::sort(out.begin(), out.end(), [](const Edge& a, const Edge& b) { return a.key < b.key; });
     done_[u] = 1;
     edge_count_ += out.size();
   }
@@ -284,7 +289,7 @@ class FastPlanner final : public PlannerImpl {
   std::vector<std::uint8_t> quad_, alive_, done_, first_look_;
   std::vector<detail::ScanBox> box_;
   struct Edge {
-    double angle;  // direction from the node, radians in [0, 2 pi)
+    float key;  // direction from the node as a pseudo-angle (see diamond)
     std::uint32_t to;
   };
   std::vector<std::vector<Edge>> edges_;  // sorted by angle

@@ -85,12 +85,7 @@ class FastPlanner final : public PlannerImpl {
   void plan(Pt s, Pt d, PlanResult& out) override {
     const std::size_t n = pos_.size();
     const std::uint32_t S = static_cast<std::uint32_t>(n), D = S + 1;
-    if (g_.size() < n + 2) {
-      g_.resize(n + 2);
-      parent_.resize(n + 2);
-      stamp_.resize(n + 2, 0);
-      closed_.resize(n + 2, 0);
-    }
+    if (search_.size() < n + 2) search_.resize(n + 2);
     ++query_;
     out.vertices = live_nodes_ + 2;
     out.expanded = 0;
@@ -102,15 +97,14 @@ class FastPlanner final : public PlannerImpl {
     }
     heap_.clear();
     auto relax = [&](std::uint32_t v, double gv, std::uint32_t from, Pt pv) {
-      if (stamp_[v] == query_ && (closed_[v] == query_ || g_[v] <= gv)) return;
-      stamp_[v] = query_;
-      g_[v] = gv;
-      parent_[v] = from;
+      NodeSearch& sv = search_[v];
+      if (sv.seen == query_ && (sv.closed == query_ || sv.g <= gv)) return;
+      sv.seen = query_;
+      sv.g = gv;
+      sv.parent = from;
       heap_.push(gv + detail::dist(pv, d), v);
     };
-    stamp_[S] = query_;
-    g_[S] = 0;
-    closed_[S] = query_;
+    search_[S] = {0.0, S, query_, query_};
     detail::scan_visible(occ_, nodes_, s, [&](std::uint32_t v, int X, int Y) {
       if (!tangent(v, X - s.x, Y - s.y)) return;
       Pt pv{double(X), double(Y)};
@@ -119,16 +113,23 @@ class FastPlanner final : public PlannerImpl {
     bool reached = false;
     while (!heap_.empty()) {
       auto [f, u] = heap_.pop();
-      if (closed_[u] == query_) continue;
-      closed_[u] = query_;
+      if (search_[u].closed == query_) continue;
+      search_[u].closed = query_;
       if (u == D) { reached = true; break; }
       ++out.expanded;
+      // The next node to expand is probably the heap's top: start loading its
+      // edge list now, the search's main cache miss.
+      if (!heap_.empty() && heap_.items[0].second < n) {
+        const auto& next = edges_[heap_.items[0].second];
+        __builtin_prefetch(next.data());
+      }
       const Pt pu = pos_[u];
-      const Pt pp = parent_[u] == S ? s : pos_[parent_[u]];
+      const Pt pp = search_[u].parent == S ? s : pos_[search_[u].parent];
       // The last leg: only from a node where turning towards D is taut.
-      if (closed_[D] != query_ && taut(u, pp, pu, d) && segment_free(occ_, pu, d)) relax(D, g_[u] + detail::dist(pu, d), u, d);
+      const double gu = search_[u].g;
+      if (search_[D].closed != query_ && taut(u, pp, pu, d) && segment_free(occ_, pu, d)) relax(D, gu + detail::dist(pu, d), u, d);
       auto consider = [&](std::uint32_t v, Pt pv) {
-        if (closed_[v] != query_ && taut(u, pp, pu, pv)) relax(v, g_[u] + detail::dist(pu, pv), u, pv);
+        if (search_[v].closed != query_ && taut(u, pp, pu, pv)) relax(v, gu + detail::dist(pu, pv), u, pv);
       };
       Pt from, to;
       taut_wedge(u, pp, pu, from, to);
@@ -153,7 +154,7 @@ class FastPlanner final : public PlannerImpl {
     }
     out.status = Status::found;
     std::vector<Pt> rev;
-    for (std::uint32_t v = D; v != S; v = parent_[v]) rev.push_back(v == D ? d : pos_[v]);
+    for (std::uint32_t v = D; v != S; v = search_[v].parent) rev.push_back(v == D ? d : pos_[v]);
     rev.push_back(s);
     out.waypoints.clear();
     for (auto it = rev.rbegin(); it != rev.rend(); ++it) out.waypoints.emplace_back(it->x, it->y);
@@ -295,8 +296,13 @@ class FastPlanner final : public PlannerImpl {
   std::vector<std::vector<Edge>> edges_;  // sorted by angle
   std::size_t edge_count_ = 0, live_nodes_ = 0;
   // Per-query scratch, sized to the node count and reused (generation stamps).
-  std::vector<double> g_;
-  std::vector<std::uint32_t> parent_, stamp_, closed_;
+  struct NodeSearch {  // one cache line's worth per node, touched together
+    double g = 0;
+    std::uint32_t parent = 0;
+    std::uint32_t seen = 0;    // query that set g
+    std::uint32_t closed = 0;  // query that expanded it
+  };
+  std::vector<NodeSearch> search_;
   std::uint32_t query_ = 0;
   detail::MinHeap heap_;
 };

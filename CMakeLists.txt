@@ -33,6 +33,8 @@ find_package(CLI11 REQUIRED)
 
 # Dependency direction (DEVELOPERS.md): planner <- sim <- server; idl <- server, clients.
 add_subdirectory(planner)
+add_subdirectory(sim)
+add_subdirectory(server)
 add_subdirectory(apps)
 
 if(AUTODRONE_BUILD_TESTS)

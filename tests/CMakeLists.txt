@@ -32,3 +32,8 @@ if(AUTODRONE_BUILD_BENCH)
   add_test(NAME bench.planner_smoke COMMAND autodrone-bench-planner --quick --repeats 1 --out ${CMAKE_CURRENT_BINARY_DIR}/bench-smoke)
   set_tests_properties(bench.planner_smoke PROPERTIES LABELS bench TIMEOUT 600)
 endif()
+
+add_executable(sim_tests sim/scenario_test.cpp sim/world_test.cpp)
+target_link_libraries(sim_tests PRIVATE autodrone::sim GTest::gtest_main autodrone_warnings)
+target_compile_definitions(sim_tests PRIVATE AUTODRONE_MAPS_DIR="${PROJECT_SOURCE_DIR}/scenarios/maps")
+gtest_discover_tests(sim_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS sim)

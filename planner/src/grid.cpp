@@ -232,6 +232,18 @@ Grid Grid::at_altitude(double z_m) const {
   return g;
 }
 
+Grid Grid::refined(int k) const {
+  if (k < 1) throw MapError("refinement factor must be >= 1");
+  if (k == 1) return *this;
+  Grid g(width_ * k, height_ * k, cell_size_ / k);
+  for (int y = 0; y < g.height_; ++y)
+    for (int x = 0; x < g.width_; ++x) {
+      const std::size_t i = index(x / k, y / k);
+      if (blocked_[i]) g.set(x, y, true, heights_[i]);
+    }
+  return g;
+}
+
 Grid Grid::inflated(double clearance_m) const {
   if (!(clearance_m >= 0) || !std::isfinite(clearance_m)) throw MapError("clearance must be a finite number >= 0");
   Grid g = *this;

@@ -86,3 +86,16 @@ TEST(Grid, ConvexHull) {
   const auto h = ap::convex_hull({{0, 0}, {2, 0}, {1, 1}, {2, 2}, {0, 2}, {1, 0}});
   EXPECT_EQ(h.size(), 4u);
 }
+
+TEST(Grid, RefinedSplitsEveryCell) {
+  const ap::Grid g = ap::Grid::parse_ascii("2.\n.#\n", "r", 3.0);
+  const ap::Grid r = g.refined(3);
+  EXPECT_EQ(r.width(), 6);
+  EXPECT_DOUBLE_EQ(r.cell_size(), 1.0);
+  EXPECT_EQ(r.blocked_count(), 18u);
+  EXPECT_TRUE(r.blocked(0, 5));
+  EXPECT_DOUBLE_EQ(r.obstacle_height(2, 3), 20.0);
+  EXPECT_FALSE(r.blocked(3, 3));
+  EXPECT_TRUE(r.blocked(5, 0));
+  EXPECT_EQ(g.refined(1), g);
+}

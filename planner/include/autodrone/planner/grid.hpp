@@ -93,6 +93,10 @@ class Grid {
   /// so any point of a free cell is >= r from every obstacle. r = 0 copies.
   Grid inflated(double clearance_m) const;
 
+  /// The same area at k times the precision (k >= 1): each cell becomes k x k
+  /// cells of side cell_size / k with its occupancy and height.
+  Grid refined(int k) const;
+
   /// Cells overlapped (with positive area) by the convex hull of `points` (metres).
   std::vector<Cell> cells_under_hull(const std::vector<Vec2>& points) const;
 

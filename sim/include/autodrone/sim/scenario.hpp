@@ -1,0 +1,119 @@
+#pragma once
+// A scenario: the world, the fleet, the orders and what must hold at the end.
+// Loaded from YAML (schema: docs/scenarios.md). Units: metres, seconds,
+// kilograms, watts, watt-hours; positions in the world frame (origin at the
+// map's lower-left corner).
+
+#include "autodrone/planner/grid.hpp"
+
+#include <filesystem>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace autodrone::sim {
+
+using planner::Vec2;
+
+/// A bad scenario file. what() reads "file:line:column: field: reason".
+class ScenarioError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct DroneDef {
+  double cruise_speed = 12.0;    ///< m/s
+  double acceleration = 3.0;     ///< m/s^2
+  double climb_rate = 3.0;       ///< m/s
+  double descent_rate = 2.0;     ///< m/s
+  double radius = 0.5;           ///< m
+  double empty_mass = 2.0;       ///< kg, frame and battery
+  double max_payload = 2.0;      ///< kg
+  double battery_wh = 250.0;     ///< usable capacity, Wh
+  double reserve = 0.2;          ///< fraction of capacity kept in reserve
+  double charge_w = 500.0;       ///< charging power at a base, W
+};
+
+struct BaseDef {
+  std::string name;
+  Vec2 position;
+  int drones = 1;
+};
+
+struct OrderDef {
+  std::string id;
+  Vec2 destination;
+  double payload = 0.5;          ///< kg
+  double release = 0.0;          ///< s
+  std::optional<double> deadline;  ///< s, absolute sim time
+  int priority = 0;
+};
+
+/// Orders drawn at random: a Poisson stream over a time span, destinations
+/// uniform over free cells of the map, payloads uniform in a range.
+struct OrderStreamDef {
+  int count = 0;
+  double rate_per_hour = 60;
+  double start = 0;
+  double payload_min = 0.2, payload_max = 1.5;
+  std::optional<double> deadline_after;  ///< s after release
+};
+
+struct MovingObstacleDef {
+  std::string name;
+  double width = 4, depth = 4;   ///< m, an axis-aligned box
+  double height = 1e9;           ///< m
+  std::vector<Vec2> route;       ///< waypoints, at least 2
+  double speed = 1.0;            ///< m/s
+  bool loop = false;             ///< loop the route, else back and forth
+};
+
+enum class TimedEventKind { add_obstacle, remove_obstacle, add_order, fail_drone };
+
+struct TimedEventDef {
+  double time = 0;
+  TimedEventKind kind = TimedEventKind::add_obstacle;
+  planner::Polygon polygon;      ///< add_obstacle / remove_obstacle: the area
+  OrderDef order;                ///< add_order
+  int drone = -1;                ///< fail_drone
+};
+
+/// What must hold when the run ends; unset fields are not checked.
+struct ExpectDef {
+  bool all_delivered = false;
+  std::optional<int> max_collisions;
+  std::optional<int> max_separation_losses;
+  std::optional<double> min_on_time_rate;
+  std::optional<double> max_greedy_ratio;
+  std::optional<int> min_delivered;
+};
+
+struct ScenarioDef {
+  std::string name;
+  std::filesystem::path source;  ///< the file it came from
+  planner::Grid map;             ///< static obstacles with heights
+  std::vector<BaseDef> bases;
+  DroneDef drone;
+  std::vector<OrderDef> orders;
+  OrderStreamDef order_stream;
+  std::vector<MovingObstacleDef> moving;
+  std::vector<TimedEventDef> events;
+  double perception_radius = 60;  ///< m
+  double perception_time = 2;     ///< s spent climbing and capturing at each stop
+  double perception_cell = 0;     ///< m; 0: the map's precision, refined up to 4x to fit the clearance
+  std::vector<double> layers{30}; ///< cruise altitudes, m
+  bool layer_by_fewest_cells = true;  ///< paper heuristic; false: plan every layer, take the shortest
+  double clearance = 1.0;         ///< m kept from obstacles, beyond the drone's radius
+  double step_hz = 50;
+  std::uint64_t seed = 1;
+  double end_time = 3600;         ///< s; the run also ends when every order is settled
+  ExpectDef expect;
+};
+
+/// Loads a scenario file. Throws ScenarioError naming file, line, column, field.
+ScenarioDef load_scenario(const std::filesystem::path& file);
+/// Parses scenario YAML; relative map paths resolve against `base_dir`.
+ScenarioDef parse_scenario(const std::string& text, const std::string& source, const std::filesystem::path& base_dir);
+
+}  // namespace autodrone::sim

@@ -1,0 +1,133 @@
+#pragma once
+// The simulated world: drones flying delivery missions through a Box2D world of
+// static and slowly moving obstacles. Fixed time step, fully deterministic:
+// the same scenario gives the same event log, byte for byte. Callers step the
+// world and read the step's events afterwards (Box2D v3 style); orders may be
+// submitted between steps. No Box2D type appears here.
+
+#include "autodrone/sim/scenario.hpp"
+
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+namespace autodrone::sim {
+
+enum class Phase { idle, charging, takeoff, perceive, cruise, descend, deliver, climb, land, failed };
+const char* to_string(Phase p);
+
+enum class EventType {
+  order_released, order_assigned, order_rejected, takeoff, stop_reached, replanned, altitude_changed,
+  delivered, returned, charged, separation_lost, collision, failure, obstacle_added, obstacle_removed
+};
+const char* to_string(EventType t);
+
+/// One simulation event. Times in seconds of simulated time.
+struct Event {
+  double time = 0;
+  EventType type = EventType::order_released;
+  int drone = -1;          ///< -1 if none
+  std::string order;       ///< empty if none
+  std::string detail;      ///< reason or description
+  Vec2 where{0, 0};        ///< position in metres, where it applies
+};
+
+/// The event as one JSON line (fixed formatting, so logs compare byte for byte).
+std::string to_json_line(const Event& e);
+
+/// What a client sees of a drone.
+struct DroneView {
+  int id = 0;
+  int base = 0;
+  Phase phase = Phase::idle;
+  Vec2 position{0, 0};     ///< m
+  double altitude = 0;     ///< m
+  Vec2 velocity{0, 0};     ///< m/s
+  double heading_deg = 0;  ///< counter-clockwise from +x
+  double battery_wh = 0;
+  double payload = 0;      ///< kg
+  std::string order;       ///< order being served, or empty
+  Vec2 next_waypoint{0, 0};
+};
+
+/// A drone's current journey: the leg it flies, the stops so far, the goal.
+struct DronePlan {
+  std::vector<Vec2> leg;    ///< waypoints of the current leg (empty unless cruising)
+  std::vector<Vec2> stops;  ///< intermediate stops reached on this journey
+  Vec2 goal{0, 0};          ///< destination, or home on the way back
+  bool to_goal = false;     ///< the leg ends at the goal
+};
+
+struct OrderMetrics {
+  std::string id;
+  bool delivered = false;
+  bool rejected = false;
+  std::string reason;        ///< rejection reason
+  double wait_s = 0;         ///< release to takeoff
+  double flight_s = 0;       ///< takeoff to delivery
+  double distance_m = 0;     ///< flown on the way out
+  double energy_wh = 0;      ///< whole round trip
+  int stops = 0;             ///< intermediate stops on the way out
+  int replans = 0;
+  double greedy_ratio = 0;   ///< flown distance / optimum with full knowledge of the static world
+  bool on_time = true;
+};
+
+struct Metrics {
+  double sim_time = 0;
+  std::uint64_t steps = 0;
+  int orders = 0, delivered = 0, rejected = 0, pending = 0;
+  int collisions = 0, separation_losses = 0, failures = 0;
+  double deliveries_per_hour = 0;
+  double utilisation = 0;      ///< fraction of drone time spent away from idle and charging
+  double on_time_rate = 1;
+  double greedy_ratio_mean = 0, greedy_ratio_max = 0;
+  std::uint64_t planner_calls = 0;
+  double planner_us_p50 = 0, planner_us_p99 = 0;  ///< wall-clock; not part of the event log
+  std::vector<OrderMetrics> per_order;
+};
+
+/// Outcome of submitting an order.
+struct SubmitResult {
+  bool accepted = false;
+  std::string reason;  ///< why it was rejected
+};
+
+class World {
+ public:
+  /// Builds the world for a scenario (throws ScenarioError on inconsistent input).
+  explicit World(const ScenarioDef& scenario);
+  ~World();
+  World(World&&) noexcept;
+  World& operator=(World&&) noexcept;
+
+  /// Advances one fixed step of 1/step_hz seconds.
+  void step();
+  /// Events of the last step, in a stable order.
+  std::span<const Event> step_events() const;
+  /// Submits an order between steps; checked as the dispatcher would.
+  SubmitResult submit(const OrderDef& order);
+
+  double time() const;          ///< simulated seconds
+  std::uint64_t steps() const;
+  /// True when every order is settled and every drone is home, or the end time passed.
+  bool finished() const;
+  std::span<const DroneView> drones() const;
+  /// The current plan of drone `drone` (0 <= drone < drones().size()).
+  DronePlan plan(int drone) const;
+  Metrics metrics() const;
+  const ScenarioDef& scenario() const;
+  /// A hash of the world state (positions, phases, batteries), for determinism checks.
+  std::uint64_t state_hash() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+/// Checks the scenario's expect: block; returns the failed conditions (empty = all hold).
+std::vector<std::string> check_expectations(const ExpectDef& expect, const Metrics& m);
+
+}  // namespace autodrone::sim

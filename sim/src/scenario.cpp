@@ -1,0 +1,344 @@
+#include "autodrone/sim/scenario.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+namespace autodrone::sim {
+namespace {
+
+// A YAML node with its field path, for errors that say where and what.
+struct Field {
+  YAML::Node node;
+  std::string path;
+  const std::string* source;
+
+  [[noreturn]] void fail(const std::string& reason) const {
+    const YAML::Mark m = node.Mark();
+    std::ostringstream os;
+    os << *source;
+    if (m.line >= 0) os << ":" << m.line + 1 << ":" << m.column + 1;
+    os << ": " << (path.empty() ? "(top level)" : path) << ": " << reason;
+    throw ScenarioError(os.str());
+  }
+  bool has(const char* key) const { return node.IsMap() && node[key]; }
+  Field operator[](const char* key) const {
+    return {node[key], path.empty() ? key : path + "." + key, source};
+  }
+  Field at(std::size_t i) const { return {node[i], path + "[" + std::to_string(i) + "]", source}; }
+  std::size_t size() const { return node.size(); }
+
+  void expect_map(std::initializer_list<const char*> keys) const {
+    if (!node.IsMap()) fail("expected a mapping");
+    std::set<std::string> allowed(keys.begin(), keys.end());
+    for (const auto& kv : node) {
+      const std::string k = kv.first.as<std::string>();
+      if (!allowed.count(k)) {
+        std::string list;
+        for (const char* a : keys) list += std::string(list.empty() ? "" : ", ") + a;
+        Field{kv.first, path.empty() ? k : path + "." + k, source}.fail("unknown field (expected one of: " + list + ")");
+      }
+    }
+  }
+  void expect_seq() const {
+    if (!node.IsSequence()) fail("expected a list");
+  }
+  double number(double lo = -1e300, double hi = 1e300) const {
+    double v = 0;
+    try {
+      v = node.as<double>();
+    } catch (const YAML::Exception&) {
+      fail("expected a number, got '" + (node.IsScalar() ? node.Scalar() : std::string("a collection")) + "'");
+    }
+    if (!std::isfinite(v)) fail("must be finite");
+    if (v < lo || v > hi) {
+      std::ostringstream os;
+      os << "must be in [" << lo << ", " << hi << "], got " << v;
+      fail(os.str());
+    }
+    return v;
+  }
+  double number_or(const char* key, double fallback, double lo = -1e300, double hi = 1e300) const {
+    return has(key) ? (*this)[key].number(lo, hi) : fallback;
+  }
+  int integer(int lo, int hi) const {
+    const double v = number(lo, hi);
+    if (v != std::floor(v)) fail("expected a whole number");
+    return static_cast<int>(v);
+  }
+  std::string text() const {
+    if (!node.IsScalar()) fail("expected text");
+    return node.Scalar();
+  }
+  bool boolean() const {
+    try {
+      return node.as<bool>();
+    } catch (const YAML::Exception&) {
+      fail("expected true or false");
+    }
+  }
+  Vec2 point() const {
+    if (!node.IsSequence() || node.size() != 2) fail("expected a point [x, y] in metres");
+    return {at(0).number(), at(1).number()};
+  }
+};
+
+void check_inside(const Field& f, const Vec2& p, const planner::Grid& map) {
+  if (p.x() < 0 || p.y() < 0 || p.x() > map.width_m() || p.y() > map.height_m()) {
+    std::ostringstream os;
+    os << "point (" << p.x() << ", " << p.y() << ") is outside the map [0, " << map.width_m() << "] x [0, " << map.height_m() << "]";
+    f.fail(os.str());
+  }
+}
+
+planner::Polygon read_polygon(const Field& f) {
+  f.expect_map({"points", "height", "box"});
+  planner::Polygon poly;
+  if (f.has("box")) {  // [x0, y0, x1, y1]
+    const Field b = f["box"];
+    if (!b.node.IsSequence() || b.size() != 4) b.fail("expected [x0, y0, x1, y1] in metres");
+    const double x0 = b.at(0).number(), y0 = b.at(1).number(), x1 = b.at(2).number(), y1 = b.at(3).number();
+    if (x1 <= x0 || y1 <= y0) b.fail("needs x0 < x1 and y0 < y1");
+    poly.points = {{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}};
+  } else {
+    const Field pts = f["points"];
+    if (!pts.node) f.fail("needs points: [[x, y], ...] or box: [x0, y0, x1, y1]");
+    pts.expect_seq();
+    if (pts.size() < 3) pts.fail("a polygon needs at least 3 points");
+    for (std::size_t i = 0; i < pts.size(); ++i) poly.points.push_back(pts.at(i).point());
+  }
+  poly.height_m = f.number_or("height", 1e9, 0.0);
+  return poly;
+}
+
+OrderDef read_order(const Field& f, const planner::Grid& map) {
+  f.expect_map({"id", "to", "payload", "release", "deadline", "priority"});
+  OrderDef o;
+  if (!f.has("id")) f.fail("an order needs an id");
+  o.id = f["id"].text();
+  if (!f.has("to")) f.fail("an order needs to: [x, y]");
+  o.destination = f["to"].point();
+  check_inside(f["to"], o.destination, map);
+  o.payload = f.number_or("payload", 0.5, 0.0, 1000.0);
+  o.release = f.number_or("release", 0.0, 0.0);
+  if (f.has("deadline")) o.deadline = f["deadline"].number(0.0);
+  if (o.deadline && *o.deadline < o.release) f["deadline"].fail("is before the release time");
+  o.priority = f.has("priority") ? f["priority"].integer(-1000, 1000) : 0;
+  return o;
+}
+
+}  // namespace
+
+ScenarioDef parse_scenario(const std::string& text, const std::string& source, const std::filesystem::path& base_dir) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::ParserException& e) {
+    std::ostringstream os;
+    os << source << ":" << e.mark.line + 1 << ":" << e.mark.column + 1 << ": " << e.msg;
+    throw ScenarioError(os.str());
+  }
+  const Field top{root, "", &source};
+  top.expect_map({"name", "seed", "step_hz", "end_time", "world", "map", "bases", "drone", "perception", "layers", "layer_choice",
+                  "clearance", "orders", "order_stream", "moving_obstacles", "events", "expect"});
+  ScenarioDef s;
+  s.source = source;
+  s.name = top.has("name") ? top["name"].text() : std::filesystem::path(source).stem().string();
+  s.seed = top.has("seed") ? static_cast<std::uint64_t>(top["seed"].integer(0, 2147483647)) : 1;
+  s.step_hz = top.number_or("step_hz", 50, 1, 1000);
+  s.end_time = top.number_or("end_time", 3600, 1, 1e7);
+
+  // The map.
+  if (!top.has("world")) top.fail("needs world: {width, height, cell}");
+  const Field world = top["world"];
+  world.expect_map({"width", "height", "cell"});
+  const double cell = world.number_or("cell", 1.0, 1e-3, 1e4);
+  const Field map = top["map"];
+  if (!map.node) top.fail("needs map: with rows, movingai, or polygons");
+  map.expect_map({"rows", "movingai", "polygons", "height"});
+  const double default_height = map.number_or("height", 1e9, 0.0);
+  try {
+    if (map.has("movingai")) {
+      s.map = planner::Grid::from_movingai(base_dir / map["movingai"].text(), cell, default_height);
+    } else if (map.has("rows")) {
+      s.map = planner::Grid::parse_ascii(map["rows"].text(), source + " map.rows", cell, default_height);
+    } else {
+      if (!world.has("width") || !world.has("height")) world.fail("needs width and height when the map is polygons");
+      s.map = planner::Grid::from_polygons(world["width"].number(1e-3), world["height"].number(1e-3), cell, {});
+    }
+  } catch (const planner::MapError& e) {
+    map.fail(e.what());
+  }
+  if (map.has("polygons")) {
+    const Field polys = map["polygons"];
+    polys.expect_seq();
+    for (std::size_t i = 0; i < polys.size(); ++i) s.map.add_polygon(read_polygon(polys.at(i)));
+  }
+
+  // The fleet.
+  if (!top.has("bases")) top.fail("needs bases: [{name, position, drones}]");
+  const Field bases = top["bases"];
+  bases.expect_seq();
+  if (bases.size() == 0) bases.fail("needs at least one base");
+  for (std::size_t i = 0; i < bases.size(); ++i) {
+    const Field b = bases.at(i);
+    b.expect_map({"name", "position", "drones"});
+    BaseDef base;
+    base.name = b.has("name") ? b["name"].text() : "base" + std::to_string(i);
+    if (!b.has("position")) b.fail("needs position: [x, y]");
+    base.position = b["position"].point();
+    check_inside(b["position"], base.position, s.map);
+    const int cx = static_cast<int>(base.position.x() / cell), cy = static_cast<int>(base.position.y() / cell);
+    if (s.map.blocked(std::min(cx, s.map.width() - 1), std::min(cy, s.map.height() - 1)))
+      b["position"].fail("is inside an obstacle");
+    base.drones = b.has("drones") ? b["drones"].integer(0, 100000) : 1;
+    s.bases.push_back(base);
+  }
+  if (top.has("drone")) {
+    const Field d = top["drone"];
+    d.expect_map({"cruise_speed", "acceleration", "climb_rate", "descent_rate", "radius", "empty_mass", "max_payload", "battery_wh",
+                  "reserve", "charge_w"});
+    DroneDef& dd = s.drone;
+    dd.cruise_speed = d.number_or("cruise_speed", dd.cruise_speed, 0.1, 100);
+    dd.acceleration = d.number_or("acceleration", dd.acceleration, 0.1, 100);
+    dd.climb_rate = d.number_or("climb_rate", dd.climb_rate, 0.1, 50);
+    dd.descent_rate = d.number_or("descent_rate", dd.descent_rate, 0.1, 50);
+    dd.radius = d.number_or("radius", dd.radius, 0.05, 10);
+    dd.empty_mass = d.number_or("empty_mass", dd.empty_mass, 0.1, 1000);
+    dd.max_payload = d.number_or("max_payload", dd.max_payload, 0.0, 1000);
+    dd.battery_wh = d.number_or("battery_wh", dd.battery_wh, 1, 1e6);
+    dd.reserve = d.number_or("reserve", dd.reserve, 0.0, 0.9);
+    dd.charge_w = d.number_or("charge_w", dd.charge_w, 1, 1e6);
+  }
+  if (top.has("perception")) {
+    const Field p = top["perception"];
+    p.expect_map({"radius", "time", "cell"});
+    s.perception_radius = p.number_or("radius", s.perception_radius, 2 * cell, 1e6);
+    s.perception_time = p.number_or("time", s.perception_time, 0.0, 3600);
+    if (p.has("cell")) {
+      s.perception_cell = p["cell"].number(1e-3, cell);
+      const double k = cell / s.perception_cell;
+      if (std::abs(k - std::round(k)) > 1e-9) p["cell"].fail("must divide the map's cell size evenly");
+    }
+  }
+  if (top.has("layers")) {
+    const Field l = top["layers"];
+    l.expect_seq();
+    if (l.size() == 0 || l.size() > 8) l.fail("needs 1 to 8 altitudes");
+    s.layers.clear();
+    for (std::size_t i = 0; i < l.size(); ++i) {
+      s.layers.push_back(l.at(i).number(1, 10000));
+      if (i > 0 && s.layers[i] <= s.layers[i - 1]) l.at(i).fail("altitudes must increase");
+    }
+  }
+  if (top.has("layer_choice")) {
+    const std::string c = top["layer_choice"].text();
+    if (c != "fewest_cells" && c != "shortest") top["layer_choice"].fail("expected fewest_cells or shortest");
+    s.layer_by_fewest_cells = c == "fewest_cells";
+  }
+  s.clearance = top.number_or("clearance", s.clearance, 0.0, 100);
+
+  // Orders.
+  std::set<std::string> ids;
+  auto add_order = [&](const Field& f, OrderDef o) {
+    if (!ids.insert(o.id).second) f.fail("duplicate order id '" + o.id + "'");
+    return o;
+  };
+  if (top.has("orders")) {
+    const Field orders = top["orders"];
+    orders.expect_seq();
+    for (std::size_t i = 0; i < orders.size(); ++i) s.orders.push_back(add_order(orders.at(i), read_order(orders.at(i), s.map)));
+  }
+  if (top.has("order_stream")) {
+    const Field g = top["order_stream"];
+    g.expect_map({"count", "rate_per_hour", "start", "payload", "deadline_after"});
+    s.order_stream.count = g.has("count") ? g["count"].integer(0, 10000000) : 0;
+    s.order_stream.rate_per_hour = g.number_or("rate_per_hour", 60, 1e-3, 1e9);
+    s.order_stream.start = g.number_or("start", 0, 0);
+    if (g.has("payload")) {
+      const Field p = g["payload"];
+      if (!p.node.IsSequence() || p.size() != 2) p.fail("expected [min, max] in kg");
+      s.order_stream.payload_min = p.at(0).number(0, 1000);
+      s.order_stream.payload_max = p.at(1).number(s.order_stream.payload_min, 1000);
+    }
+    if (g.has("deadline_after")) s.order_stream.deadline_after = g["deadline_after"].number(1);
+  }
+
+  // Moving obstacles.
+  if (top.has("moving_obstacles")) {
+    const Field mo = top["moving_obstacles"];
+    mo.expect_seq();
+    for (std::size_t i = 0; i < mo.size(); ++i) {
+      const Field f = mo.at(i);
+      f.expect_map({"name", "size", "height", "route", "speed", "loop"});
+      MovingObstacleDef m;
+      m.name = f.has("name") ? f["name"].text() : "moving" + std::to_string(i);
+      if (f.has("size")) {
+        const Vec2 sz = f["size"].point();
+        if (sz.x() <= 0 || sz.y() <= 0) f["size"].fail("must be positive");
+        m.width = sz.x();
+        m.depth = sz.y();
+      }
+      m.height = f.number_or("height", 1e9, 0.0);
+      const Field r = f["route"];
+      if (!r.node) f.fail("needs route: [[x, y], ...] with at least 2 points");
+      r.expect_seq();
+      if (r.size() < 2) r.fail("needs at least 2 points");
+      for (std::size_t k = 0; k < r.size(); ++k) {
+        m.route.push_back(r.at(k).point());
+        check_inside(r.at(k), m.route.back(), s.map);
+      }
+      m.speed = f.number_or("speed", 1.0, 0.0, 1000);
+      if (m.speed > 0.25 * s.drone.cruise_speed)
+        f["speed"].fail("a slowly moving obstacle may move at most a quarter of the drones' cruise speed");
+      m.loop = f.has("loop") && f["loop"].boolean();
+      s.moving.push_back(m);
+    }
+  }
+
+  // Timed events.
+  if (top.has("events")) {
+    const Field ev = top["events"];
+    ev.expect_seq();
+    for (std::size_t i = 0; i < ev.size(); ++i) {
+      const Field f = ev.at(i);
+      f.expect_map({"time", "add_obstacle", "remove_obstacle", "add_order", "fail_drone"});
+      TimedEventDef e;
+      if (!f.has("time")) f.fail("needs time (s)");
+      e.time = f["time"].number(0);
+      int kinds = 0;
+      if (f.has("add_obstacle")) { e.kind = TimedEventKind::add_obstacle; e.polygon = read_polygon(f["add_obstacle"]); ++kinds; }
+      if (f.has("remove_obstacle")) { e.kind = TimedEventKind::remove_obstacle; e.polygon = read_polygon(f["remove_obstacle"]); ++kinds; }
+      if (f.has("add_order")) { e.kind = TimedEventKind::add_order; e.order = add_order(f["add_order"], read_order(f["add_order"], s.map)); ++kinds; }
+      if (f.has("fail_drone")) { e.kind = TimedEventKind::fail_drone; e.drone = f["fail_drone"].integer(0, 10000000); ++kinds; }
+      if (kinds != 1) f.fail("needs exactly one of add_obstacle, remove_obstacle, add_order, fail_drone");
+      s.events.push_back(e);
+    }
+  }
+
+  if (top.has("expect")) {
+    const Field x = top["expect"];
+    x.expect_map({"all_delivered", "max_collisions", "max_separation_losses", "min_on_time_rate", "max_greedy_ratio", "min_delivered"});
+    ExpectDef& e = s.expect;
+    e.all_delivered = x.has("all_delivered") && x["all_delivered"].boolean();
+    if (x.has("max_collisions")) e.max_collisions = x["max_collisions"].integer(0, 1 << 30);
+    if (x.has("max_separation_losses")) e.max_separation_losses = x["max_separation_losses"].integer(0, 1 << 30);
+    if (x.has("min_on_time_rate")) e.min_on_time_rate = x["min_on_time_rate"].number(0, 1);
+    if (x.has("max_greedy_ratio")) e.max_greedy_ratio = x["max_greedy_ratio"].number(1);
+    if (x.has("min_delivered")) e.min_delivered = x["min_delivered"].integer(0, 1 << 30);
+  }
+  return s;
+}
+
+ScenarioDef load_scenario(const std::filesystem::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw ScenarioError(file.string() + ": cannot open");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return parse_scenario(ss.str(), file.string(), file.parent_path());
+}
+
+}  // namespace autodrone::sim

@@ -1,0 +1,1099 @@
+// The world: Box2D bodies for obstacles and drones, the drones' missions, the
+// dispatcher, and the event log. Box2D stays inside this file.
+#include "autodrone/sim/world.hpp"
+
+#include "autodrone/planner/planner.hpp"
+
+#include <box2d/box2d.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <map>
+#include <numbers>
+#include <optional>
+#include <random>
+
+namespace autodrone::sim {
+
+const char* to_string(Phase p) {
+  switch (p) {
+    case Phase::idle: return "idle";
+    case Phase::charging: return "charging";
+    case Phase::takeoff: return "takeoff";
+    case Phase::perceive: return "perceive";
+    case Phase::cruise: return "cruise";
+    case Phase::descend: return "descend";
+    case Phase::deliver: return "deliver";
+    case Phase::climb: return "climb";
+    case Phase::land: return "land";
+    case Phase::failed: return "failed";
+  }
+  return "?";
+}
+
+const char* to_string(EventType t) {
+  switch (t) {
+    case EventType::order_released: return "order_released";
+    case EventType::order_assigned: return "order_assigned";
+    case EventType::order_rejected: return "order_rejected";
+    case EventType::takeoff: return "takeoff";
+    case EventType::stop_reached: return "stop_reached";
+    case EventType::replanned: return "replanned";
+    case EventType::altitude_changed: return "altitude_changed";
+    case EventType::delivered: return "delivered";
+    case EventType::returned: return "returned";
+    case EventType::charged: return "charged";
+    case EventType::separation_lost: return "separation_lost";
+    case EventType::collision: return "collision";
+    case EventType::failure: return "failure";
+    case EventType::obstacle_added: return "obstacle_added";
+    case EventType::obstacle_removed: return "obstacle_removed";
+  }
+  return "?";
+}
+
+namespace {
+
+std::string json_escape(const std::string& s) {
+  std::string out;
+  for (char c : s) {
+    if (c == '"' || c == '\\') { out += '\\'; out += c; }
+    else if (static_cast<unsigned char>(c) < 0x20) { char b[8]; std::snprintf(b, sizeof b, "\\u%04x", c); out += b; }
+    else out += c;
+  }
+  return out;
+}
+
+}  // namespace
+
+std::string to_json_line(const Event& e) {
+  char head[160];
+  std::snprintf(head, sizeof head, "{\"t\":%.3f,\"type\":\"%s\",\"drone\":%d,\"x\":%.3f,\"y\":%.3f", e.time, to_string(e.type), e.drone,
+                e.where.x(), e.where.y());
+  std::string s = head;
+  if (!e.order.empty()) s += ",\"order\":\"" + json_escape(e.order) + "\"";
+  if (!e.detail.empty()) s += ",\"detail\":\"" + json_escape(e.detail) + "\"";
+  s += "}";
+  return s;
+}
+
+namespace {
+
+constexpr double kGravity = 9.81;
+constexpr std::uint16_t kDroneBit0 = 1u << 8;  // drones on layer k: bit 8 + k
+constexpr int kMaxWaits = 30;                  // then take the way round
+
+// Hover power of a multirotor carrying `mass_kg` in all (Dorling et al. 2017,
+// "Vehicle Routing Problems for Drone Delivery", eq. 4): P = m^1.5 sqrt(g^3 /
+// (2 rho zeta h)), air density rho = 1.204 kg/m^3, h = 6 rotors with
+// zeta = 0.0064 m^2 of blade disc each (their DJI S900 example). Cruise is
+// taken at hover power, as in their model; climbing adds m g v / eta, eta = 0.7.
+double hover_power_w(double mass_kg) {
+  constexpr double rho = 1.204, zeta = 0.0064, rotors = 6;
+  return std::pow(mass_kg, 1.5) * std::sqrt(kGravity * kGravity * kGravity / (2 * rho * zeta * rotors));
+}
+double climb_power_w(double mass_kg, double rate) { return hover_power_w(mass_kg) + mass_kg * kGravity * rate / 0.7; }
+
+// Deterministic uniform doubles in [0, 1) from a 64-bit stream (the standard
+// distributions are implementation-defined, the engine is not).
+struct Random {
+  std::mt19937_64 engine;
+  explicit Random(std::uint64_t seed) : engine(seed) {}
+  double uniform() { return static_cast<double>(engine() >> 11) * 0x1.0p-53; }
+};
+
+enum class OrderState { waiting, assigned, delivered, rejected };
+
+struct Order {
+  explicit Order(OrderDef d) : def(std::move(d)) {}
+  OrderDef def;
+  OrderState state = OrderState::waiting;
+  bool released = false;
+  OrderMetrics m;
+  double takeoff_time = 0;
+};
+
+struct Drone {
+  DroneView view;
+  b2Body* body = nullptr;
+  int layer = 0;
+  double phase_until = 0;          // end of a timed phase (takeoff, perceive, ...)
+  int order = -1;                  // index into orders
+  bool outbound = false;           // flying to the destination (else home)
+  Vec2 goal{0, 0};
+  std::vector<Vec2> legs;          // current polyline, world metres
+  std::size_t leg = 0;             // index of the waypoint being flown to
+  bool final_leg = false;          // the polyline ends at the goal
+  std::vector<Vec2> stops;         // stops of this journey
+  double flown = 0;                // metres flown on this journey
+  int replans = 0;
+  int waits = 0;                   // consecutive waits for a moving obstacle
+  double energy_at_takeoff = 0;
+  double busy_time = 0;
+};
+
+struct Moving {
+  explicit Moving(MovingObstacleDef d) : def(std::move(d)) {}
+  MovingObstacleDef def;
+  b2Body* body = nullptr;
+  std::size_t next = 1;
+  int direction = 1;
+  Vec2 pos{0, 0};
+  Vec2 vel{0, 0};  // current velocity, as a tracker would see it
+};
+
+class Contacts : public b2ContactListener {
+ public:
+  std::vector<std::pair<int, int>> begun;  // (drone, other drone or -1)
+  void BeginContact(b2Contact* c) override {
+    const auto a = c->GetFixtureA()->GetBody()->GetUserData().pointer, b = c->GetFixtureB()->GetBody()->GetUserData().pointer;
+    // user data: drone id + 1, or 0 for obstacles
+    if (a == 0 && b == 0) return;
+    if (a && b) begun.emplace_back(static_cast<int>(a) - 1, static_cast<int>(b) - 1);
+    else begun.emplace_back(static_cast<int>(a ? a : b) - 1, -1);
+  }
+};
+
+double percentile(std::vector<double> v, double q) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  return v[std::min(v.size() - 1, static_cast<std::size_t>(q * static_cast<double>(v.size())))];
+}
+
+}  // namespace
+
+struct World::Impl {
+  ScenarioDef sc;
+  planner::Grid truth;     // static obstacles now (timed events change it)
+  double dt = 0.02;
+  double now = 0;
+  std::uint64_t step_count = 0;
+  Random rng;
+  b2World world{b2Vec2(0, 0)};
+  Contacts contacts;
+  std::vector<b2Body*> statics;
+  std::vector<Moving> moving;
+  std::vector<Drone> drones;
+  std::vector<DroneView> views;
+  std::vector<Order> orders;
+  std::vector<Event> events;
+  std::vector<std::size_t> timed_order;  // scenario events sorted by time
+  std::size_t next_timed = 0;
+  int collisions = 0, separation_losses = 0, failures = 0;
+  std::vector<std::vector<char>> separated;  // pairs currently too close (by drone, lazily)
+  std::vector<double> planner_us;
+  std::map<int, std::unique_ptr<planner::Planner>> global;  // full-knowledge planner per layer
+  int refine = 1;  // perception and planning at the map's precision / refine
+
+  explicit Impl(const ScenarioDef& s) : sc(s), truth(s.map), dt(1.0 / s.step_hz), rng(s.seed) {
+    // Conservative inflation blocks whole cells, so a clearance needs cells
+    // finer than the corridors it must fit through.
+    if (sc.perception_cell > 0) refine = static_cast<int>(std::lround(truth.cell_size() / sc.perception_cell));
+    else refine = std::clamp(static_cast<int>(std::ceil(truth.cell_size() / (sc.drone.radius + sc.clearance) - 1e-9)), 1, 4);
+    world.SetContactListener(&contacts);
+    build_statics();
+    for (const MovingObstacleDef& m : sc.moving) add_moving(m);
+    int id = 0;
+    for (std::size_t b = 0; b < sc.bases.size(); ++b)
+      for (int k = 0; k < sc.bases[b].drones; ++k) add_drone(id++, static_cast<int>(b));
+    for (const OrderDef& o : sc.orders) orders.emplace_back(o);
+    generate_orders();
+    std::stable_sort(orders.begin(), orders.end(), [](const Order& a, const Order& b) { return a.def.release < b.def.release; });
+    for (std::size_t i = 0; i < sc.events.size(); ++i) timed_order.push_back(i);
+    std::stable_sort(timed_order.begin(), timed_order.end(), [&](std::size_t a, std::size_t b) { return sc.events[a].time < sc.events[b].time; });
+    views.resize(drones.size());
+  }
+
+  void emit(EventType t, int drone, const std::string& order, const std::string& detail, Vec2 where) {
+    events.push_back({now, t, drone, order, detail, where});
+  }
+
+  // Layers an obstacle of this height blocks, as collision category bits.
+  std::uint16_t layer_bits(double height) const {
+    std::uint16_t bits = 0;
+    for (std::size_t k = 0; k < sc.layers.size(); ++k)
+      if (height > sc.layers[k]) bits = static_cast<std::uint16_t>(bits | (1u << k));
+    return bits;
+  }
+
+  // Static obstacles as few rectangles: runs of equal-layer cells in a row,
+  // merged with identical runs in the rows above.
+  void build_statics() {
+    for (b2Body* b : statics) world.DestroyBody(b);
+    statics.clear();
+    const int W = truth.width(), H = truth.height();
+    const double p = truth.cell_size();
+    std::vector<char> used(static_cast<std::size_t>(W) * static_cast<std::size_t>(H), 0);
+    auto bits_at = [&](int x, int y) { return truth.blocked(x, y) ? layer_bits(truth.obstacle_height(x, y)) : std::uint16_t{0}; };
+    for (int y = 0; y < H; ++y)
+      for (int x = 0; x < W; ++x) {
+        const std::uint16_t bits = bits_at(x, y);
+        if (!truth.blocked(x, y) || used[static_cast<std::size_t>(y) * W + x]) continue;
+        int x1 = x;
+        while (x1 + 1 < W && truth.blocked(x1 + 1, y) && !used[static_cast<std::size_t>(y) * W + x1 + 1] && bits_at(x1 + 1, y) == bits) ++x1;
+        int y1 = y;
+        for (;;) {
+          if (y1 + 1 >= H) break;
+          bool same = true;
+          for (int k = x; k <= x1 && same; ++k)
+            same = truth.blocked(k, y1 + 1) && !used[static_cast<std::size_t>(y1 + 1) * W + k] && bits_at(k, y1 + 1) == bits;
+          if (!same) break;
+          ++y1;
+        }
+        for (int yy = y; yy <= y1; ++yy)
+          for (int xx = x; xx <= x1; ++xx) used[static_cast<std::size_t>(yy) * W + xx] = 1;
+        if (bits == 0) continue;  // below every layer: nothing to hit
+        b2BodyDef def;
+        def.type = b2_staticBody;
+        b2Body* body = world.CreateBody(&def);
+        b2PolygonShape box;
+        const float hw = static_cast<float>((x1 - x + 1) * p / 2), hh = static_cast<float>((y1 - y + 1) * p / 2);
+        box.SetAsBox(hw, hh, b2Vec2(static_cast<float>(x * p) + hw, static_cast<float>(y * p) + hh), 0);
+        b2FixtureDef fd;
+        fd.shape = &box;
+        fd.filter.categoryBits = bits;
+        fd.filter.maskBits = 0xFF00;
+        body->CreateFixture(&fd);
+        statics.push_back(body);
+      }
+  }
+
+  void add_moving(const MovingObstacleDef& m) {
+    Moving mv(m);
+    mv.pos = m.route[0];
+    b2BodyDef def;
+    def.type = b2_kinematicBody;
+    def.position.Set(static_cast<float>(mv.pos.x()), static_cast<float>(mv.pos.y()));
+    mv.body = world.CreateBody(&def);
+    b2PolygonShape box;
+    box.SetAsBox(static_cast<float>(m.width / 2), static_cast<float>(m.depth / 2));
+    b2FixtureDef fd;
+    fd.shape = &box;
+    fd.filter.categoryBits = layer_bits(m.height);
+    fd.filter.maskBits = 0xFF00;
+    mv.body->CreateFixture(&fd);
+    moving.push_back(mv);
+  }
+
+  void add_drone(int id, int base) {
+    Drone d;
+    d.view.id = id;
+    d.view.base = base;
+    d.view.position = sc.bases[static_cast<std::size_t>(base)].position;
+    d.view.battery_wh = sc.drone.battery_wh;
+    b2BodyDef def;
+    def.type = b2_dynamicBody;
+    def.position.Set(static_cast<float>(d.view.position.x()), static_cast<float>(d.view.position.y()));
+    def.fixedRotation = true;
+    def.enabled = false;  // parked
+    def.userData.pointer = static_cast<std::uintptr_t>(id + 1);
+    d.body = world.CreateBody(&def);
+    b2CircleShape circle;
+    circle.m_radius = static_cast<float>(sc.drone.radius);
+    b2FixtureDef fd;
+    fd.shape = &circle;
+    fd.density = static_cast<float>(sc.drone.empty_mass / (std::numbers::pi * sc.drone.radius * sc.drone.radius));
+    fd.filter.categoryBits = kDroneBit0;
+    fd.filter.maskBits = static_cast<std::uint16_t>(kDroneBit0 | 1u);
+    d.body->CreateFixture(&fd);
+    drones.push_back(d);
+  }
+
+  void set_layer(Drone& d, int layer) {
+    d.layer = layer;
+    d.view.altitude = sc.layers[static_cast<std::size_t>(layer)];
+    b2Filter f;
+    f.categoryBits = static_cast<std::uint16_t>(kDroneBit0 << layer);
+    f.maskBits = static_cast<std::uint16_t>((kDroneBit0 << layer) | (1u << layer));
+    d.body->GetFixtureList()->SetFilterData(f);
+  }
+
+  // Free at ground level: a destination must not lie in any obstacle.
+  bool ground_free(const Vec2& p) const {
+    const double c = truth.cell_size();
+    const int x = std::min(static_cast<int>(p.x() / c), truth.width() - 1), y = std::min(static_cast<int>(p.y() / c), truth.height() - 1);
+    return !truth.blocked(x, y);
+  }
+
+  void generate_orders() {
+    const OrderStreamDef& g = sc.order_stream;
+    double t = g.start;
+    for (int i = 0; i < g.count; ++i) {
+      t += -std::log(1 - rng.uniform()) * 3600.0 / g.rate_per_hour;
+      Vec2 dest;
+      for (int tries = 0; tries < 1000; ++tries) {
+        dest = {rng.uniform() * truth.width_m(), rng.uniform() * truth.height_m()};
+        if (ground_free(dest)) break;
+      }
+      OrderDef o;
+      char id[32];
+      std::snprintf(id, sizeof id, "gen-%05d", i);
+      o.id = id;
+      o.destination = dest;
+      o.payload = g.payload_min + (g.payload_max - g.payload_min) * rng.uniform();
+      o.release = t;
+      if (g.deadline_after) o.deadline = t + *g.deadline_after;
+      orders.emplace_back(o);
+    }
+  }
+
+  planner::Planner& global_planner(int layer) {
+    auto& p = global[layer];
+    if (!p) {
+      planner::PlannerDef def;
+      def.clearance_m = sc.drone.radius + sc.clearance;
+      p = std::make_unique<planner::Planner>(truth.at_altitude(sc.layers[static_cast<std::size_t>(layer)]).refined(refine), def);
+    }
+    return *p;
+  }
+
+  double mass(const Drone& d) const { return sc.drone.empty_mass + d.view.payload; }
+
+  // Energy in Wh for a round trip of `distance_m` each way with `payload` out.
+  double round_trip_wh(double distance_m, double payload) const {
+    const double detour = 1.4;  // grid obstacles lengthen the straight line
+    const double alt = sc.layers.back();
+    const double t_out = detour * distance_m / sc.drone.cruise_speed, t_climb = alt / sc.drone.climb_rate;
+    const double loaded = sc.drone.empty_mass + payload, empty = sc.drone.empty_mass;
+    const double wh = (hover_power_w(loaded) * t_out + hover_power_w(empty) * t_out + climb_power_w(loaded, sc.drone.climb_rate) * t_climb * 2 +
+                       climb_power_w(empty, sc.drone.climb_rate) * t_climb) / 3600.0;
+    return wh * 1.1 + 0.05 * sc.drone.battery_wh;  // margin for stops and perception
+  }
+
+  // Checks an order as the dispatcher will; returns the reason for rejection.
+  std::optional<std::string> reject_reason(const OrderDef& o) {
+    if (!std::isfinite(o.destination.x()) || !std::isfinite(o.destination.y())) return "destination is not a finite point";
+    if (o.destination.x() < 0 || o.destination.y() < 0 || o.destination.x() > truth.width_m() || o.destination.y() > truth.height_m())
+      return "destination is outside the map";
+    if (!ground_free(o.destination)) return "destination is inside an obstacle";
+    if (!(o.payload >= 0)) return "payload must be >= 0";
+    if (o.payload > sc.drone.max_payload) return "payload " + std::to_string(o.payload) + " kg exceeds the drones' maximum " + std::to_string(sc.drone.max_payload) + " kg";
+    const double usable = sc.drone.battery_wh * (1 - sc.drone.reserve);
+    bool in_range = false, reachable = false;
+    planner::Planner& top = global_planner(static_cast<int>(sc.layers.size()) - 1);
+    for (const BaseDef& b : sc.bases) {
+      if (b.drones == 0) continue;
+      if (round_trip_wh((o.destination - b.position).norm(), o.payload) > usable) continue;
+      in_range = true;
+      auto t0 = std::chrono::steady_clock::now();
+      const planner::PlanResult r = top.plan(b.position, o.destination);
+      planner_us.push_back(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count());
+      if (r.found()) { reachable = true; break; }
+    }
+    if (!in_range) return "beyond every drone's range from its base";
+    if (!reachable) return "unreachable from every base in range";
+    return std::nullopt;
+  }
+
+  void release_orders() {
+    for (Order& o : orders) {
+      if (o.released || o.def.release > now) continue;
+      o.released = true;
+      o.m.id = o.def.id;
+      emit(EventType::order_released, -1, o.def.id, "", o.def.destination);
+      if (auto why = reject_reason(o.def)) {
+        o.state = OrderState::rejected;
+        o.m.rejected = true;
+        o.m.reason = *why;
+        emit(EventType::order_rejected, -1, o.def.id, *why, o.def.destination);
+      }
+    }
+  }
+
+  // Nearest feasible idle drone first; orders by priority, then release, then id.
+  void dispatch() {
+    std::vector<std::size_t> waiting;
+    for (std::size_t i = 0; i < orders.size(); ++i)
+      if (orders[i].released && orders[i].state == OrderState::waiting) waiting.push_back(i);
+    std::stable_sort(waiting.begin(), waiting.end(), [&](std::size_t a, std::size_t b) {
+      const OrderDef &x = orders[a].def, &y = orders[b].def;
+      if (x.priority != y.priority) return x.priority > y.priority;
+      if (x.release != y.release) return x.release < y.release;
+      return x.id < y.id;
+    });
+    // A base launches one drone at a time: the next waits until the last one
+    // (and anything else airborne) has cleared the pad.
+    const double pad = 2 * (sc.drone.radius + sc.clearance) + sc.drone.radius;
+    std::vector<char> pad_busy(sc.bases.size(), 0);
+    for (std::size_t b = 0; b < sc.bases.size(); ++b)
+      for (const Drone& d : drones)
+        if ((d.view.phase == Phase::takeoff || d.view.phase == Phase::land || (d.view.phase == Phase::cruise && !d.outbound && d.final_leg)) &&
+            d.view.base == static_cast<int>(b))
+          pad_busy[b] = 1;  // launching, landing, or on final approach
+        else if (d.body->IsEnabled() && (d.view.position - sc.bases[b].position).norm() < pad) pad_busy[b] = 1;
+    for (std::size_t oi : waiting) {
+      Order& o = orders[oi];
+      int best = -1;
+      double best_d = 0;
+      for (Drone& d : drones) {
+        if (d.view.phase != Phase::idle && d.view.phase != Phase::charging) continue;
+        if (pad_busy[static_cast<std::size_t>(d.view.base)]) continue;
+        const double dist = (o.def.destination - d.view.position).norm();
+        const double need = round_trip_wh(dist, o.def.payload) + sc.drone.reserve * sc.drone.battery_wh;
+        if (d.view.battery_wh < need) continue;
+        if (best < 0 || dist < best_d) { best = d.view.id; best_d = dist; }
+      }
+      if (best < 0) continue;
+      Drone& d = drones[static_cast<std::size_t>(best)];
+      o.state = OrderState::assigned;
+      d.order = static_cast<int>(oi);
+      d.view.order = o.def.id;
+      d.view.payload = o.def.payload;
+      d.outbound = true;
+      d.goal = o.def.destination;
+      d.stops.clear();
+      d.flown = 0;
+      d.replans = 0;
+      d.energy_at_takeoff = d.view.battery_wh;
+      emit(EventType::order_assigned, d.view.id, o.def.id, "", d.view.position);
+      o.m.wait_s = now - o.def.release;
+      o.takeoff_time = now;
+      start_phase(d, Phase::takeoff, sc.layers[0] / sc.drone.climb_rate);
+      pad_busy[static_cast<std::size_t>(d.view.base)] = 1;
+      emit(EventType::takeoff, d.view.id, o.def.id, "", d.view.position);
+    }
+  }
+
+  void start_phase(Drone& d, Phase p, double duration) {
+    d.view.phase = p;
+    d.phase_until = now + duration;
+    const bool flying = p == Phase::cruise || p == Phase::perceive;
+    if (d.body->IsEnabled() != flying) d.body->SetEnabled(flying);
+    if (!flying) d.body->SetLinearVelocity(b2Vec2(0, 0));
+  }
+
+  void fail(Drone& d, const std::string& why) {
+    emit(EventType::failure, d.view.id, d.view.order, why, d.view.position);
+    ++failures;
+    if (d.order >= 0 && orders[static_cast<std::size_t>(d.order)].state == OrderState::assigned) {
+      Order& o = orders[static_cast<std::size_t>(d.order)];
+      o.state = OrderState::rejected;
+      o.m.rejected = true;
+      o.m.reason = "drone failed: " + why;
+      emit(EventType::order_rejected, d.view.id, o.def.id, o.m.reason, d.view.position);
+    }
+    d.order = -1;
+    start_phase(d, Phase::failed, 0);
+    d.body->SetEnabled(false);
+  }
+
+  // Everything that moves and that a drone at `altitude` could meet: moving
+  // obstacles taller than it, and the other airborne drones on its layer.
+  struct Mover {
+    Vec2 pos, vel;
+    double hx, hy;   // half extents, m
+    double speed;    // m/s, for the growing margin
+  };
+  std::vector<Mover> movers_for(const Drone& self, double altitude) const {
+    std::vector<Mover> out;
+    for (const Moving& m : moving)
+      if (m.def.height > altitude) out.push_back({m.pos, m.vel, m.def.width / 2, m.def.depth / 2, m.def.speed});
+    for (const Drone& o : drones) {
+      if (o.view.id == self.view.id || (o.view.position - self.view.position).norm() <= 2 * (sc.drone.radius + sc.clearance)) continue;
+      // A drone climbing or descending holds its column at every altitude, and
+      // so does one in the air over a base: it is about to go through them all.
+      const Phase ph = o.view.phase;
+      bool vertical = ph == Phase::takeoff || ph == Phase::land || ph == Phase::descend || ph == Phase::deliver || ph == Phase::climb;
+      if (o.body->IsEnabled())
+        for (const BaseDef& b : sc.bases) vertical |= (o.view.position - b.position).norm() < 3 * (2 * (sc.drone.radius + sc.clearance) + sc.drone.radius);
+      if ((o.body->IsEnabled() && o.view.altitude == altitude) || vertical)
+        out.push_back({o.view.position, o.view.velocity, sc.drone.radius, sc.drone.radius, o.view.velocity.norm()});
+    }
+    return out;
+  }
+
+  // The window a drone perceives at a stop, as a grid in its own frame: cells
+  // farther than the perception radius are unknown and so treated as blocked;
+  // static obstacles taller than the altitude and moving obstacles where they
+  // are now, grown by how far they can move during the next leg, are blocked.
+  struct Window {
+    planner::Grid grid;
+    Vec2 origin{0, 0};  // world position of the window grid's (0, 0)
+    int blocked = 0;    // perceived obstacle cells (for the layer heuristic)
+  };
+  Window perceive(const Drone& d, double altitude, bool with_moving = true) const {
+    const int k = refine;
+    const double p = truth.cell_size() / k, R = sc.perception_radius;
+    const int W = truth.width() * k, H = truth.height() * k;
+    const Vec2 c = d.view.position;
+    const int x0 = std::max(0, static_cast<int>(std::floor((c.x() - R) / p))), y0 = std::max(0, static_cast<int>(std::floor((c.y() - R) / p)));
+    const int x1 = std::min(W - 1, static_cast<int>(std::floor((c.x() + R) / p)));
+    const int y1 = std::min(H - 1, static_cast<int>(std::floor((c.y() + R) / p)));
+    Window w{planner::Grid(x1 - x0 + 1, y1 - y0 + 1, p), {x0 * p, y0 * p}, 0};
+    const std::vector<Mover> movers = with_moving ? movers_for(d, altitude) : std::vector<Mover>{};
+    for (int y = y0; y <= y1; ++y)
+      for (int x = x0; x <= x1; ++x) {
+        const Vec2 centre((x + 0.5) * p, (y + 0.5) * p);
+        if ((centre - c).norm() > R) { w.grid.set(x - x0, y - y0, true, 1e9); continue; }
+        bool b = truth.blocked(x / k, y / k) && truth.obstacle_height(x / k, y / k) > altitude;
+        // Movers are tracked: where one will be while the drone is near this
+        // cell is predicted from its current velocity, over the window from
+        // half to one and a half times the drone's straight-line arrival time
+        // (plus 2 s), with a margin growing with time.
+        const double arrival = (centre - c).norm() / sc.drone.cruise_speed;
+        const double t_lo = 0.5 * arrival, t_hi = 1.5 * arrival + 2.0;
+        for (const Mover& m : movers) {
+          if (b) break;
+          const Vec2 a = m.pos + m.vel * t_lo, e = m.pos + m.vel * t_hi;
+          const double margin = 1.0 + 0.25 * m.speed * t_hi + p / 2;
+          const double hx = m.hx + margin, hy = m.hy + margin;
+          if (centre.x() > std::min(a.x(), e.x()) - hx && centre.x() < std::max(a.x(), e.x()) + hx &&
+              centre.y() > std::min(a.y(), e.y()) - hy && centre.y() < std::max(a.y(), e.y()) + hy)
+            b = true;
+        }
+        if (b) { w.grid.set(x - x0, y - y0, true, 1e9); ++w.blocked; }
+      }
+    return w;
+  }
+
+  planner::PlanResult timed_plan(planner::Planner& pl, const Vec2& a, const Vec2& b) {
+    auto t0 = std::chrono::steady_clock::now();
+    planner::PlanResult r = pl.plan(a, b);
+    planner_us.push_back(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count());
+    return r;
+  }
+
+  // Plans the next leg inside the perceived window: straight to the goal if it
+  // lies in the window and can be reached there; otherwise to the greedy stop
+  // (see docs/simulation.md) minimising local path length plus the straight
+  // line on to the goal, never within a third of the radius of an earlier stop.
+  std::optional<std::vector<Vec2>> plan_in_window(const Drone& d, const Window& w, bool& final_leg, std::string& why, double* score_out = nullptr) {
+    planner::PlannerDef def;
+    def.clearance_m = sc.drone.radius + sc.clearance;
+    planner::Planner pl(w.grid, def);
+    const Vec2 s = d.view.position - w.origin;
+    const double R = sc.perception_radius, p = w.grid.cell_size();
+    auto to_world = [&](std::vector<Vec2> pts) {
+      for (Vec2& q : pts) q += w.origin;
+      return pts;
+    };
+    if ((d.goal - d.view.position).norm() <= R - 2 * p) {
+      const planner::PlanResult r = timed_plan(pl, s, d.goal - w.origin);
+      if (r.found()) {
+        final_leg = true;
+        if (score_out) *score_out = r.length;
+        return to_world(r.waypoints);
+      }
+      if (r.status == planner::Status::invalid_endpoint && r.reason.rfind("start", 0) == 0) { why = r.reason; return std::nullopt; }
+    }
+    final_leg = false;
+    // Candidate stops: the middle of every run of free cells (after clearance
+    // inflation) on a ring just inside the window, so that every corridor
+    // leaving the window offers one. A candidate near an earlier stop of the
+    // journey pays a penalty of twice the radius: the drone prefers new ground
+    // but can still back out of a dead end.
+    struct Candidate {
+      Vec2 at;
+      double bound;   // lower bound of its score
+      double penalty;
+    };
+    std::vector<Candidate> cands;
+    const planner::Grid& free_grid = pl.search_grid();
+    const double ring = R - 2.5 * p;
+    const int samples = std::max(64, static_cast<int>(std::ceil(2 * std::numbers::pi * ring / (0.5 * p))));
+    auto free_at = [&](const Vec2& q) {
+      const Vec2 l = q - w.origin;
+      const int cx = static_cast<int>(std::floor(l.x() / p)), cy = static_cast<int>(std::floor(l.y() / p));
+      return free_grid.inside(cx, cy) && !free_grid.blocked(cx, cy);
+    };
+    auto point_at = [&](int k) -> Vec2 {  // a Vec2, not an Eigen expression of temporaries
+      const double a = 2 * std::numbers::pi * k / samples;
+      return d.view.position + ring * Vec2(std::cos(a), std::sin(a));
+    };
+    int start = 0;  // begin the sweep at a blocked sample so that runs do not wrap
+    while (start < samples && free_at(point_at(start))) ++start;
+    auto add = [&](int from, int to) {  // samples [from, to) form a free run
+      const Vec2 c = point_at((from + to - 1) / 2);
+      const Vec2 l = c - w.origin;
+      const Vec2 snapped = w.origin + Vec2((std::floor(l.x() / p) + 0.5) * p, (std::floor(l.y() / p) + 0.5) * p);
+      double penalty = 0;
+      for (const Vec2& st : d.stops)
+        if ((st - snapped).norm() < R / 3) penalty += 2 * R;
+      cands.push_back({snapped, (snapped - d.view.position).norm() + (d.goal - snapped).norm() + penalty, penalty});
+    };
+    if (start == samples) {
+      for (int k = 0; k < samples; k += samples / 16) add(k, k + 1);  // nothing blocks the ring: a few evenly
+    } else {
+      int run = -1;
+      for (int i = 1; i <= samples; ++i) {
+        const int k = (start + i) % samples;
+        const bool f = i < samples && free_at(point_at(k));
+        if (f && run < 0) run = start + i;
+        if (!f && run >= 0) { add(run, start + i); run = -1; }
+      }
+    }
+    std::stable_sort(cands.begin(), cands.end(), [](const Candidate& a, const Candidate& b) { return a.bound < b.bound; });
+    double best = std::numeric_limits<double>::infinity();
+    std::vector<Vec2> best_path;
+    for (const Candidate& c : cands) {
+      if (c.bound >= best) break;  // no later candidate can do better
+      const planner::PlanResult r = timed_plan(pl, s, c.at - w.origin);
+      if (!r.found()) continue;
+      const double score = r.length + (d.goal - c.at).norm() + c.penalty;
+      if (score < best) { best = score; best_path = r.waypoints; }
+    }
+    if (best_path.empty()) { why = "no path out of the perceived window"; return std::nullopt; }
+    if (score_out) *score_out = best;
+    return to_world(best_path);
+  }
+
+  // The drone's position keeps its clearance from the static obstacles of a layer.
+  bool can_start(const Drone& d, double altitude) const {
+    const double r = sc.drone.radius + sc.clearance, c = truth.cell_size();
+    const Vec2 p = d.view.position;
+    const int x0 = static_cast<int>(std::floor((p.x() - r) / c)), x1 = static_cast<int>(std::floor((p.x() + r) / c));
+    const int y0 = static_cast<int>(std::floor((p.y() - r) / c)), y1 = static_cast<int>(std::floor((p.y() + r) / c));
+    for (int y = y0; y <= y1; ++y)
+      for (int x = x0; x <= x1; ++x) {
+        if (!truth.inside(x, y) || !truth.blocked(x, y) || truth.obstacle_height(x, y) <= altitude) continue;
+        const double gx = std::max({x * c - p.x(), 0.0, p.x() - (x + 1) * c}), gy = std::max({y * c - p.y(), 0.0, p.y() - (y + 1) * c});
+        if (gx * gx + gy * gy < r * r) return false;
+      }
+    return true;
+  }
+
+  // At a stop (or after takeoff): choose the layer, perceive, plan the next leg.
+  void perceive_and_plan(Drone& d) {
+    int layer = d.layer;
+    Window w;
+    std::optional<std::vector<Vec2>> legs;
+    bool final_leg = false;
+    std::string why;
+    if (sc.layer_by_fewest_cells) {
+      // The paper's heuristic: the altitude whose window has the fewest obstacle cells.
+      int best_cells = -1;
+      for (std::size_t k = 0; k < sc.layers.size(); ++k) {
+        if (!can_start(d, sc.layers[k])) continue;  // it cannot change to a layer it would be stuck on
+        Window wk = perceive(d, sc.layers[k]);
+        if (best_cells < 0 || wk.blocked < best_cells) { best_cells = wk.blocked; layer = static_cast<int>(k); w = std::move(wk); }
+      }
+      if (best_cells < 0) w = perceive(d, sc.layers[static_cast<std::size_t>(layer)]);  // stuck everywhere: try where it is
+      double score = 0;
+      legs = plan_in_window(d, w, final_leg, why, &score);
+      if (!moving.empty() && d.waits < kMaxWaits) {
+        // Blocked, or sent far round, only by where moving obstacles may be:
+        // hover and look again rather than wander off.
+        bool f2 = false;
+        std::string w2;
+        double static_score = 0;
+        if (plan_in_window(d, perceive(d, sc.layers[static_cast<std::size_t>(layer)], false), f2, w2, &static_score) &&
+            (!legs || score > 1.2 * static_score + 2 * truth.cell_size())) {
+          ++d.waits;
+          emit(EventType::replanned, d.view.id, d.view.order, "waiting for a moving obstacle", d.view.position);
+          start_phase(d, Phase::perceive, sc.perception_time);
+          return;
+        }
+      }
+    } else {
+      // The alternative: plan on every layer, take the shortest including the climb.
+      double best = std::numeric_limits<double>::infinity();
+      for (std::size_t k = 0; k < sc.layers.size(); ++k) {
+        if (!can_start(d, sc.layers[k])) continue;
+        Window wk = perceive(d, sc.layers[k]);
+        bool fk = false;
+        std::string wy;
+        auto lk = plan_in_window(d, wk, fk, wy);
+        if (!lk) { if (why.empty()) why = wy; continue; }
+        double len = 0;
+        for (std::size_t i = 0; i + 1 < lk->size(); ++i) len += ((*lk)[i + 1] - (*lk)[i]).norm();
+        len += (d.goal - lk->back()).norm();
+        len += std::abs(sc.layers[k] - d.view.altitude) * sc.drone.cruise_speed / sc.drone.climb_rate;
+        if (len < best) { best = len; layer = static_cast<int>(k); legs = lk; final_leg = fk; }
+      }
+    }
+    if (!legs) { fail(d, why.empty() ? "no path" : why); return; }
+    if (layer != d.layer || d.view.altitude != sc.layers[static_cast<std::size_t>(layer)]) {
+      char buf[64];
+      std::snprintf(buf, sizeof buf, "%.1f m -> %.1f m", d.view.altitude, sc.layers[static_cast<std::size_t>(layer)]);
+      if (d.view.altitude > 0) emit(EventType::altitude_changed, d.view.id, d.view.order, buf, d.view.position);
+      set_layer(d, layer);
+    }
+    ++d.replans;
+    d.waits = 0;
+    d.legs = std::move(*legs);
+    d.leg = 1;
+    d.final_leg = final_leg;
+    emit(EventType::replanned, d.view.id, d.view.order, final_leg ? "to goal" : "to stop", d.legs.back());
+    start_phase(d, Phase::cruise, 0);
+  }
+
+  // Beyond the paper, in flight: if a moving obstacle's footprint, grown by the
+  // clearance and by how far it moves in 2 s, meets the next 3 s of the path,
+  // brake and replan at once.
+  bool threatened(const Drone& d) const {
+    const std::vector<Mover> movers = movers_for(d, d.view.altitude);
+    if (movers.empty()) return false;
+    // Points of the path over the next 3 s, at 0.25 s intervals, at cruise speed.
+    const double v = sc.drone.cruise_speed, step_t = 0.25;
+    Vec2 at = d.view.position;
+    std::size_t k = d.leg;
+    for (double t = step_t; t <= 3.0 && k < d.legs.size(); t += step_t) {
+      double left = v * step_t;
+      while (k < d.legs.size() && left > 0) {
+        const double len = (d.legs[k] - at).norm();
+        if (len <= left) { left -= len; at = d.legs[k]; ++k; }
+        else { at += (d.legs[k] - at) * (left / len); left = 0; }
+      }
+      for (const Mover& m : movers) {
+        // Where perception predicted it could be then, shrunk to its core: the
+        // check fires only when a mover leaves its predicted track.
+        const Vec2 c = m.pos + m.vel * t;
+        const double grow = sc.drone.radius + sc.clearance + 0.1 * m.speed * t;
+        if (std::abs(at.x() - c.x()) < m.hx + grow && std::abs(at.y() - c.y()) < m.hy + grow) return true;
+      }
+    }
+    return false;
+  }
+
+  // Flight controller: toward the next waypoint at cruise speed, slowing for
+  // the turn there (the sharper the deflection, the slower), never overshooting.
+  void fly(Drone& d) {
+    const b2Vec2 bp = d.body->GetPosition();
+    const Vec2 pos(bp.x, bp.y);
+    const Vec2 wp = d.legs[d.leg];
+    const Vec2 to = wp - pos;
+    const double dist = to.norm();
+    const b2Vec2 bv = d.body->GetLinearVelocity();
+    const double speed = std::hypot(bv.x, bv.y);
+    if (dist < 1e-3 || dist <= speed * dt * 0.5) {
+      d.body->SetTransform(b2Vec2(static_cast<float>(wp.x()), static_cast<float>(wp.y())), 0);
+      if (d.leg + 1 < d.legs.size()) { ++d.leg; return; }
+      arrive(d);
+      return;
+    }
+    double v_turn = 0;  // speed allowed at the waypoint
+    if (d.leg + 1 < d.legs.size()) {
+      const Vec2 next = d.legs[d.leg + 1] - wp;
+      const double cosang = to.dot(next) / (dist * std::max(1e-9, next.norm()));
+      v_turn = sc.drone.cruise_speed * std::max(0.15, 0.5 * (1 + cosang));
+    }
+    const double a = sc.drone.acceleration;
+    double v = std::min({sc.drone.cruise_speed, std::sqrt(v_turn * v_turn + 2 * a * dist), speed + a * dt, dist / dt});
+    const Vec2 vel = to / dist * v;
+    d.body->SetLinearVelocity(b2Vec2(static_cast<float>(vel.x()), static_cast<float>(vel.y())));
+  }
+
+  void arrive(Drone& d) {
+    d.body->SetLinearVelocity(b2Vec2(0, 0));
+    if (!d.final_leg) {
+      d.stops.push_back(d.legs.back());
+      emit(EventType::stop_reached, d.view.id, d.view.order, "", d.legs.back());
+      start_phase(d, Phase::perceive, sc.perception_time);
+      return;
+    }
+    if (d.outbound) start_phase(d, Phase::descend, d.view.altitude / sc.drone.descent_rate);
+    else start_phase(d, Phase::land, d.view.altitude / sc.drone.descent_rate);
+  }
+
+  void finish_order(Drone& d) {
+    Order& o = orders[static_cast<std::size_t>(d.order)];
+    o.state = OrderState::delivered;
+    o.m.delivered = true;
+    o.m.flight_s = now - o.takeoff_time;
+    o.m.distance_m = d.flown;
+    o.m.stops = static_cast<int>(d.stops.size());
+    o.m.replans = d.replans;
+    o.m.on_time = !o.def.deadline || now <= *o.def.deadline;
+    // The optimum with full knowledge of the static world: the best layer's shortest path.
+    double best = std::numeric_limits<double>::infinity();
+    for (std::size_t k = 0; k < sc.layers.size(); ++k) {
+      const planner::PlanResult opt = global_planner(static_cast<int>(k)).plan(sc.bases[static_cast<std::size_t>(d.view.base)].position, o.def.destination);
+      if (opt.found()) best = std::min(best, opt.length);
+    }
+    o.m.greedy_ratio = std::isfinite(best) && best > 0 ? d.flown / best : 1.0;
+    emit(EventType::delivered, d.view.id, o.def.id, o.m.on_time ? "on time" : "late", d.view.position);
+  }
+
+  void timed_phase_done(Drone& d) {
+    switch (d.view.phase) {
+      case Phase::takeoff:
+        d.view.altitude = sc.layers[0];
+        set_layer(d, 0);
+        start_phase(d, Phase::perceive, sc.perception_time);
+        break;
+      case Phase::perceive: perceive_and_plan(d); break;
+      case Phase::descend: start_phase(d, Phase::deliver, 2.0); break;
+      case Phase::deliver:
+        finish_order(d);
+        d.view.payload = 0;
+        start_phase(d, Phase::climb, d.view.altitude / sc.drone.climb_rate);
+        break;
+      case Phase::climb:
+        d.outbound = false;
+        d.goal = sc.bases[static_cast<std::size_t>(d.view.base)].position;
+        d.stops.clear();
+        start_phase(d, Phase::perceive, sc.perception_time);
+        break;
+      case Phase::land: {
+        emit(EventType::returned, d.view.id, d.view.order, "", d.view.position);
+        if (d.order >= 0) orders[static_cast<std::size_t>(d.order)].m.energy_wh = d.energy_at_takeoff - d.view.battery_wh;
+        d.order = -1;
+        d.view.order.clear();
+        d.view.altitude = 0;
+        start_phase(d, Phase::charging, 0);
+        break;
+      }
+      default: break;
+    }
+  }
+
+  void drain(Drone& d) {
+    double w = 0;
+    switch (d.view.phase) {
+      case Phase::takeoff: case Phase::climb: w = climb_power_w(mass(d), sc.drone.climb_rate); break;
+      case Phase::perceive: case Phase::cruise: case Phase::deliver: case Phase::descend: case Phase::land: w = hover_power_w(mass(d)); break;
+      case Phase::charging:
+        d.view.battery_wh = std::min(sc.drone.battery_wh, d.view.battery_wh + sc.drone.charge_w * dt / 3600);
+        if (d.view.battery_wh >= sc.drone.battery_wh) { emit(EventType::charged, d.view.id, "", "", d.view.position); start_phase(d, Phase::idle, 0); }
+        return;
+      default: return;
+    }
+    d.view.battery_wh -= w * dt / 3600;
+    d.busy_time += dt;
+    if (d.view.battery_wh <= 0) { d.view.battery_wh = 0; fail(d, "battery empty"); }
+  }
+
+  void move_obstacles() {
+    for (Moving& m : moving) {
+      if (m.def.speed <= 0) continue;
+      const Vec2 target = m.def.route[m.next];
+      Vec2 to = target - m.pos;
+      double dist = to.norm();
+      if (dist <= m.def.speed * dt) {
+        m.pos = target;
+        const std::size_t n = m.def.route.size();
+        if (m.def.loop) m.next = (m.next + 1) % n;
+        else {
+          if ((m.direction > 0 && m.next + 1 == n) || (m.direction < 0 && m.next == 0)) m.direction = -m.direction;
+          m.next = static_cast<std::size_t>(static_cast<int>(m.next) + m.direction);
+        }
+        m.body->SetTransform(b2Vec2(static_cast<float>(m.pos.x()), static_cast<float>(m.pos.y())), 0);
+        m.body->SetLinearVelocity(b2Vec2(0, 0));
+        m.vel = {0, 0};
+        continue;
+      }
+      const Vec2 v = to / dist * m.def.speed;
+      m.vel = v;
+      m.pos += v * dt;
+      m.body->SetLinearVelocity(b2Vec2(static_cast<float>(v.x()), static_cast<float>(v.y())));
+    }
+  }
+
+  void apply_timed_events() {
+    while (next_timed < timed_order.size() && sc.events[timed_order[next_timed]].time <= now) {
+      const TimedEventDef& e = sc.events[timed_order[next_timed++]];
+      switch (e.kind) {
+        case TimedEventKind::add_obstacle:
+        case TimedEventKind::remove_obstacle: {
+          const bool add = e.kind == TimedEventKind::add_obstacle;
+          for (const planner::Cell& c : truth.cells_under_hull(e.polygon.points)) truth.set(c.x, c.y, add, e.polygon.height_m);
+          build_statics();
+          global.clear();
+          emit(add ? EventType::obstacle_added : EventType::obstacle_removed, -1, "", "", e.polygon.points.front());
+          break;
+        }
+        case TimedEventKind::add_order: {
+          Order o(e.order);
+          o.def.release = std::max(o.def.release, now);
+          orders.push_back(o);
+          break;
+        }
+        case TimedEventKind::fail_drone:
+          if (e.drone >= 0 && static_cast<std::size_t>(e.drone) < drones.size() && drones[static_cast<std::size_t>(e.drone)].view.phase != Phase::failed)
+            fail(drones[static_cast<std::size_t>(e.drone)], "failed by a scenario event");
+          break;
+      }
+    }
+  }
+
+  void check_separation() {
+    // Drones in the air on the same layer closer than twice their radius plus the clearance.
+    const double min_sep = 2 * sc.drone.radius + sc.clearance;
+    if (separated.size() != drones.size()) separated.assign(drones.size(), std::vector<char>(drones.size(), 0));
+    for (std::size_t i = 0; i < drones.size(); ++i) {
+      const Drone& a = drones[i];
+      const bool ai = a.body->IsEnabled();
+      for (std::size_t j = i + 1; j < drones.size(); ++j) {
+        const Drone& b = drones[j];
+        const bool close = ai && b.body->IsEnabled() && a.layer == b.layer && (a.view.position - b.view.position).norm() < min_sep;
+        if (close && !separated[i][j]) {
+          ++separation_losses;
+          emit(EventType::separation_lost, a.view.id, a.view.order, "with drone " + std::to_string(b.view.id), a.view.position);
+        }
+        separated[i][j] = close;
+      }
+    }
+  }
+
+  void step() {
+    events.clear();
+    apply_timed_events();
+    release_orders();
+    dispatch();
+    move_obstacles();
+    for (Drone& d : drones) {
+      const Vec2 before = d.view.position;
+      (void)before;
+      if (d.view.phase == Phase::cruise && !moving.empty() && threatened(d)) {
+        d.body->SetLinearVelocity(b2Vec2(0, 0));
+        emit(EventType::replanned, d.view.id, d.view.order, "moving obstacle ahead", d.view.position);
+        start_phase(d, Phase::perceive, 0.0);
+        d.body->SetEnabled(true);
+      } else if (d.view.phase == Phase::cruise) {
+        fly(d);
+      }
+      else if (d.view.phase != Phase::idle && d.view.phase != Phase::charging && d.view.phase != Phase::failed && now + 1e-9 >= d.phase_until)
+        timed_phase_done(d);
+    }
+    world.Step(static_cast<float>(dt), 8, 3);
+    now = static_cast<double>(++step_count) * dt;
+    for (auto [a, b] : contacts.begun) {
+      ++collisions;
+      emit(EventType::collision, a, drones[static_cast<std::size_t>(a)].view.order, b >= 0 ? "with drone " + std::to_string(b) : "with an obstacle",
+           drones[static_cast<std::size_t>(a)].view.position);
+    }
+    contacts.begun.clear();
+    for (Drone& d : drones) {
+      if (d.body->IsEnabled()) {
+        const b2Vec2 p = d.body->GetPosition(), v = d.body->GetLinearVelocity();
+        const Vec2 np(p.x, p.y);
+        d.flown += (np - d.view.position).norm();
+        d.view.position = np;
+        d.view.velocity = {v.x, v.y};
+        if (v.x != 0 || v.y != 0) d.view.heading_deg = planner::heading_deg({0, 0}, {v.x, v.y});
+      } else {
+        d.view.velocity = {0, 0};
+      }
+      d.view.next_waypoint = d.view.phase == Phase::cruise ? d.legs[d.leg] : d.view.position;
+      drain(d);
+    }
+    check_separation();
+    for (std::size_t i = 0; i < drones.size(); ++i) views[i] = drones[i].view;
+  }
+
+  bool finished() const {
+    if (now >= sc.end_time) return true;
+    for (const Order& o : orders)
+      if (o.state == OrderState::waiting || o.state == OrderState::assigned) return false;
+    if (next_timed < timed_order.size()) return false;
+    for (const Drone& d : drones)
+      if (d.view.phase != Phase::idle && d.view.phase != Phase::charging && d.view.phase != Phase::failed) return false;
+    return true;
+  }
+};
+
+World::World(const ScenarioDef& scenario) : impl_(std::make_unique<Impl>(scenario)) {
+  for (std::size_t i = 0; i < impl_->drones.size(); ++i) impl_->views[i] = impl_->drones[i].view;
+}
+World::~World() = default;
+World::World(World&&) noexcept = default;
+World& World::operator=(World&&) noexcept = default;
+
+void World::step() { impl_->step(); }
+std::span<const Event> World::step_events() const { return impl_->events; }
+double World::time() const { return impl_->now; }
+std::uint64_t World::steps() const { return impl_->step_count; }
+bool World::finished() const { return impl_->finished(); }
+std::span<const DroneView> World::drones() const { return impl_->views; }
+DronePlan World::plan(int drone) const {
+  const Drone& d = impl_->drones.at(static_cast<std::size_t>(drone));
+  DronePlan p;
+  if (d.view.phase == Phase::cruise) p.leg.assign(d.legs.begin(), d.legs.end());
+  p.stops = d.stops;
+  p.goal = d.goal;
+  p.to_goal = d.final_leg;
+  return p;
+}
+const ScenarioDef& World::scenario() const { return impl_->sc; }
+
+SubmitResult World::submit(const OrderDef& order) {
+  for (const Order& o : impl_->orders)
+    if (o.def.id == order.id) return {false, "duplicate order id '" + order.id + "'"};
+  if (auto why = impl_->reject_reason(order)) return {false, *why};
+  Order o(order);
+  o.def.release = std::max(order.release, impl_->now);
+  impl_->orders.push_back(o);
+  return {true, ""};
+}
+
+std::uint64_t World::state_hash() const {
+  // FNV-1a over the bytes of what defines the state.
+  std::uint64_t h = 1469598103934665603ull;
+  auto mix = [&](const void* p, std::size_t n) {
+    const auto* b = static_cast<const unsigned char*>(p);
+    for (std::size_t i = 0; i < n; ++i) h = (h ^ b[i]) * 1099511628211ull;
+  };
+  for (const Drone& d : impl_->drones) {
+    const double v[5] = {d.view.position.x(), d.view.position.y(), d.view.altitude, d.view.battery_wh, d.view.payload};
+    mix(v, sizeof v);
+    const int ph = static_cast<int>(d.view.phase);
+    mix(&ph, sizeof ph);
+  }
+  for (const Moving& m : impl_->moving) mix(m.pos.data(), 2 * sizeof(double));
+  return h;
+}
+
+Metrics World::metrics() const {
+  const Impl& w = *impl_;
+  Metrics m;
+  m.sim_time = w.now;
+  m.steps = w.step_count;
+  m.collisions = w.collisions;
+  m.separation_losses = w.separation_losses;
+  m.failures = w.failures;
+  int on_time = 0;
+  double ratio_sum = 0;
+  for (const Order& o : w.orders) {
+    if (!o.released) continue;
+    ++m.orders;
+    if (o.state == OrderState::delivered) {
+      ++m.delivered;
+      on_time += o.m.on_time;
+      ratio_sum += o.m.greedy_ratio;
+      m.greedy_ratio_max = std::max(m.greedy_ratio_max, o.m.greedy_ratio);
+    } else if (o.state == OrderState::rejected) {
+      ++m.rejected;
+    } else {
+      ++m.pending;
+    }
+    m.per_order.push_back(o.m);
+  }
+  m.on_time_rate = m.delivered ? static_cast<double>(on_time) / m.delivered : 1.0;
+  m.greedy_ratio_mean = m.delivered ? ratio_sum / m.delivered : 0.0;
+  m.deliveries_per_hour = w.now > 0 ? m.delivered * 3600.0 / w.now : 0.0;
+  double busy = 0;
+  for (const Drone& d : w.drones) busy += d.busy_time;
+  m.utilisation = w.now > 0 && !w.drones.empty() ? busy / (w.now * static_cast<double>(w.drones.size())) : 0.0;
+  m.planner_calls = w.planner_us.size();
+  m.planner_us_p50 = percentile(w.planner_us, 0.5);
+  m.planner_us_p99 = percentile(w.planner_us, 0.99);
+  return m;
+}
+
+std::vector<std::string> check_expectations(const ExpectDef& e, const Metrics& m) {
+  std::vector<std::string> failed;
+  char buf[160];
+  if (e.all_delivered && (m.delivered != m.orders)) {
+    std::snprintf(buf, sizeof buf, "all_delivered: %d of %d orders delivered", m.delivered, m.orders);
+    failed.push_back(buf);
+  }
+  if (e.max_collisions && m.collisions > *e.max_collisions) failed.push_back("max_collisions: " + std::to_string(m.collisions) + " collisions");
+  if (e.max_separation_losses && m.separation_losses > *e.max_separation_losses)
+    failed.push_back("max_separation_losses: " + std::to_string(m.separation_losses) + " losses");
+  if (e.min_on_time_rate && m.on_time_rate < *e.min_on_time_rate) {
+    std::snprintf(buf, sizeof buf, "min_on_time_rate: %.3f < %.3f", m.on_time_rate, *e.min_on_time_rate);
+    failed.push_back(buf);
+  }
+  if (e.max_greedy_ratio && m.greedy_ratio_max > *e.max_greedy_ratio) {
+    std::snprintf(buf, sizeof buf, "max_greedy_ratio: %.3f > %.3f", m.greedy_ratio_max, *e.max_greedy_ratio);
+    failed.push_back(buf);
+  }
+  if (e.min_delivered && m.delivered < *e.min_delivered)
+    failed.push_back("min_delivered: " + std::to_string(m.delivered) + " < " + std::to_string(*e.min_delivered));
+  return failed;
+}
+
+}  // namespace autodrone::sim

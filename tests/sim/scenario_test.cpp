@@ -1,0 +1,82 @@
+#include "autodrone/sim/scenario.hpp"
+
+#include <gtest/gtest.h>
+
+namespace sim = autodrone::sim;
+
+namespace {
+
+const char* kMinimal = R"(
+world: {cell: 2}
+map:
+  rows: |
+    ........
+    ..##....
+    ........
+bases:
+  - {name: b, position: [1, 1], drones: 2}
+orders:
+  - {id: a, to: [15, 5], payload: 0.5}
+)";
+
+std::string error_of(const std::string& yaml) {
+  try {
+    sim::parse_scenario(yaml, "t.yaml", ".");
+  } catch (const sim::ScenarioError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+}  // namespace
+
+TEST(Scenario, MinimalFileHasDefaults) {
+  const sim::ScenarioDef s = sim::parse_scenario(kMinimal, "t.yaml", ".");
+  EXPECT_EQ(s.name, "t");
+  EXPECT_EQ(s.map.width(), 8);
+  EXPECT_EQ(s.map.height(), 3);
+  EXPECT_DOUBLE_EQ(s.map.cell_size(), 2.0);
+  EXPECT_TRUE(s.map.blocked(2, 1));
+  ASSERT_EQ(s.bases.size(), 1u);
+  EXPECT_EQ(s.bases[0].drones, 2);
+  ASSERT_EQ(s.orders.size(), 1u);
+  EXPECT_EQ(s.orders[0].destination, sim::Vec2(15, 5));
+  EXPECT_EQ(s.layers, std::vector<double>{30});
+  EXPECT_EQ(s.step_hz, 50);
+}
+
+TEST(Scenario, ErrorsNameFileLineColumnAndField) {
+  std::string base = kMinimal;
+  EXPECT_EQ(error_of(base + "bogus: 1\n"), "t.yaml:12:1: bogus: unknown field (expected one of: name, seed, step_hz, end_time, world, map, bases, "
+                                            "drone, perception, layers, layer_choice, clearance, orders, order_stream, moving_obstacles, events, expect)");
+  EXPECT_EQ(error_of(base + "drone: {cruise_speed: fast}\n"), "t.yaml:12:23: drone.cruise_speed: expected a number, got 'fast'");
+  EXPECT_EQ(error_of(base + "layers: [60, 30]\n"), "t.yaml:12:14: layers[1]: altitudes must increase");
+  EXPECT_NE(error_of(base + "events:\n  - {time: 5}\n").find("t.yaml:13:5: events[0]: needs exactly one of"), std::string::npos);
+}
+
+TEST(Scenario, RejectsInconsistentContent) {
+  const std::string head = "world: {cell: 2}\nmap:\n  rows: |\n    ........\n    ..##....\n    ........\n";
+  EXPECT_NE(error_of(head + "bases:\n  - {position: [5, 3]}\n").find("bases[0].position: is inside an obstacle"), std::string::npos);
+  EXPECT_NE(error_of(head + "bases:\n  - {position: [50, 3]}\n").find("is outside the map"), std::string::npos);
+  EXPECT_NE(error_of(head + "bases:\n  - {position: [1, 1]}\norders:\n  - {id: a, to: [3, 3]}\n  - {id: a, to: [4, 3]}\n").find("duplicate order id 'a'"),
+            std::string::npos);
+  EXPECT_NE(error_of(head + "bases:\n  - {position: [1, 1]}\nmoving_obstacles:\n  - {route: [[1, 1], [9, 1]], speed: 9}\n").find("at most a quarter"),
+            std::string::npos);
+  EXPECT_NE(error_of(head + "bases: []\n").find("needs at least one base"), std::string::npos);
+  EXPECT_NE(error_of("bases: [\n").find("t.yaml:"), std::string::npos);
+  EXPECT_NE(error_of(head + "bases:\n  - {position: [1, 1]}\norders:\n  - {id: a, to: [3, 3], release: 10, deadline: 5}\n").find("before the release"),
+            std::string::npos);
+}
+
+TEST(Scenario, MapFromPolygonsAndMovingAi) {
+  const sim::ScenarioDef s = sim::parse_scenario(
+      "world: {width: 20, height: 10, cell: 1}\nmap:\n  polygons:\n    - {box: [2, 2, 5, 6], height: 40}\nbases:\n  - {position: [1, 1]}\n", "p.yaml", ".");
+  EXPECT_EQ(s.map.width(), 20);
+  EXPECT_TRUE(s.map.blocked(3, 3));
+  EXPECT_DOUBLE_EQ(s.map.obstacle_height(3, 3), 40.0);
+  EXPECT_FALSE(s.map.blocked(5, 3));
+  const sim::ScenarioDef m = sim::parse_scenario("world: {cell: 1}\nmap: {movingai: dao/arena.map}\nbases:\n  - {position: [10.5, 10.5]}\n", "m.yaml",
+                                                 AUTODRONE_MAPS_DIR);
+  EXPECT_EQ(m.map.width(), 49);
+  EXPECT_NE(error_of("world: {cell: 1}\nmap: {movingai: nowhere.map}\nbases:\n  - {position: [1, 1]}\n").find("cannot open"), std::string::npos);
+}

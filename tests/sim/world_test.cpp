@@ -1,0 +1,221 @@
+// The world's behaviour on tiny inline scenarios.
+#include "autodrone/sim/world.hpp"
+
+#include "autodrone/planner/planner.hpp"
+
+#include <gtest/gtest.h>
+
+#include <string>
+
+namespace sim = autodrone::sim;
+namespace ap = autodrone::planner;
+
+namespace {
+
+sim::ScenarioDef scenario(const std::string& yaml) { return sim::parse_scenario(yaml, "inline.yaml", AUTODRONE_MAPS_DIR); }
+
+// Runs to the end; returns the event log.
+std::string run(sim::World& w, int max_steps = 2000000) {
+  std::string log;
+  for (int i = 0; i < max_steps && !w.finished(); ++i) {
+    w.step();
+    for (const sim::Event& e : w.step_events()) log += sim::to_json_line(e) + "\n";
+  }
+  return log;
+}
+
+sim::OrderDef order(const std::string& id, sim::Vec2 to, double payload = 0.5) {
+  sim::OrderDef o;
+  o.id = id;
+  o.destination = to;
+  o.payload = payload;
+  return o;
+}
+
+std::size_t count(const std::string& log, const std::string& what) {
+  std::size_t n = 0;
+  for (std::size_t p = log.find(what); p != std::string::npos; p = log.find(what, p + 1)) ++n;
+  return n;
+}
+
+const char* kCity = R"(
+seed: 3
+world: {width: 300, height: 200, cell: 2}
+map:
+  polygons:
+    - {box: [60, 40, 120, 100], height: 45}
+    - {box: [150, 20, 190, 150], height: 25}
+    - {box: [210, 100, 280, 130], height: 80}
+bases:
+  - {position: [10, 10], drones: 2}
+  - {position: [290, 190], drones: 1}
+perception: {radius: 50, time: 1}
+layers: [30, 60]
+order_stream: {count: 8, rate_per_hour: 200, payload: [0.2, 1.2]}
+moving_obstacles:
+  - {size: [4, 12], height: 90, route: [[200, 60], [200, 170]], speed: 1.5}
+)";
+
+}  // namespace
+
+TEST(World, SameScenarioSameEventLog) {
+  const sim::ScenarioDef def = scenario(kCity);
+  sim::World a(def), b(def);
+  const std::string la = run(a), lb = run(b);
+  EXPECT_GT(count(la, "\"delivered\""), 0u);
+  EXPECT_EQ(la, lb);
+  EXPECT_EQ(a.state_hash(), b.state_hash());
+  sim::ScenarioDef other = def;
+  other.seed = 4;  // another order stream
+  sim::World c(other);
+  EXPECT_NE(run(c), la);
+}
+
+TEST(World, DeliversEveryOrderWithoutCollisions) {
+  sim::World w(scenario(kCity));
+  const std::string log = run(w);
+  const sim::Metrics m = w.metrics();
+  EXPECT_EQ(m.orders, 8);
+  EXPECT_EQ(m.delivered, 8) << log;
+  EXPECT_EQ(m.collisions, 0);
+  EXPECT_EQ(m.failures, 0);
+  EXPECT_EQ(count(log, "\"returned\""), 8u);
+  for (const sim::OrderMetrics& o : m.per_order) {
+    EXPECT_GE(o.greedy_ratio, 0.999) << o.id;
+    EXPECT_GT(o.energy_wh, 0) << o.id;
+  }
+  for (const sim::DroneView& d : w.drones()) EXPECT_TRUE(d.phase == sim::Phase::idle || d.phase == sim::Phase::charging);
+}
+
+TEST(World, NeverPlansBeyondWhatItPerceived) {
+  // Each new leg stays inside the perception disc of where it was planned and
+  // is obstacle-free in the true static world at the drone's altitude.
+  const sim::ScenarioDef def = scenario(kCity);
+  sim::World w(def);
+  int legs = 0;
+  for (int i = 0; i < 2000000 && !w.finished(); ++i) {
+    w.step();
+    for (const sim::Event& e : w.step_events()) {
+      if (e.type != sim::EventType::replanned || e.detail == "waiting for a moving obstacle") continue;
+      const sim::DroneView& d = w.drones()[static_cast<std::size_t>(e.drone)];
+      const sim::DronePlan plan = w.plan(e.drone);
+      ASSERT_GE(plan.leg.size(), 2u);
+      for (const sim::Vec2& p : plan.leg) ASSERT_LE((p - d.position).norm(), def.perception_radius + 1e-6);
+      std::string why;
+      ASSERT_TRUE(ap::path_is_free(def.map.at_altitude(d.altitude), plan.leg, true, &why)) << why;
+      ++legs;
+    }
+  }
+  EXPECT_GT(legs, 20);
+}
+
+TEST(World, GreedyJourneysCrossAMazeAndRooms) {
+  // Windows much smaller than the map force long journeys over many stops.
+  for (const char* map : {"mazes/maze_000.map", "rooms/16room_000.map"}) {
+    const ap::Grid grid = ap::Grid::from_movingai(std::string(AUTODRONE_MAPS_DIR) + "/" + map);
+    auto free_near = [&](int x0, int y0) {
+      for (int r = 0; r < 40; ++r)
+        for (int dy = -r; dy <= r; ++dy)
+          for (int dx = -r; dx <= r; ++dx)
+            if (grid.inside(x0 + dx, y0 + dy) && !grid.blocked(x0 + dx, y0 + dy))
+              return std::to_string(x0 + dx) + ".5, " + std::to_string(y0 + dy) + ".5";
+      return std::string("0, 0");
+    };
+    const std::string yaml = std::string("world: {cell: 1}\nmap: {movingai: ") + map + "}\nbases:\n  - {position: [" + free_near(2, 250) +
+                             "]}\ndrone: {battery_wh: 5000, radius: 0.1}\nclearance: 0.1\nperception: {radius: 40, time: 1}\n"
+                             "orders:\n  - {id: far, to: [" + free_near(90, 160) + "]}\n";
+    sim::World w(scenario(yaml));
+    const std::string log = run(w);
+    const sim::Metrics m = w.metrics();
+    ASSERT_EQ(m.delivered, 1) << map << "\n" << log.substr(log.size() > 3000 ? log.size() - 3000 : 0);
+    EXPECT_GT(m.per_order[0].stops, 2) << map;
+    EXPECT_EQ(m.collisions, 0) << map;
+  }
+}
+
+TEST(World, MovingObstacleAcrossTheCorridorIsNeverHit) {
+  // A wall with one gap; an obstacle slides back and forth across the gap.
+  sim::World w(scenario(R"(
+world: {width: 200, height: 100, cell: 2}
+map:
+  polygons:
+    - {box: [96, 0, 104, 44], height: 100}
+    - {box: [96, 56, 104, 100], height: 100}
+bases:
+  - {position: [10, 50], drones: 3}
+perception: {radius: 60, time: 1}
+moving_obstacles:
+  - {size: [6, 6], height: 100, route: [[110, 40], [110, 60]], speed: 2.5}
+orders:
+  - {id: a, to: [190, 50]}
+  - {id: b, to: [190, 20], release: 30}
+  - {id: c, to: [190, 80], release: 60}
+)"));
+  run(w);
+  EXPECT_EQ(w.metrics().delivered, 3);
+  EXPECT_EQ(w.metrics().collisions, 0);
+}
+
+TEST(World, BadOrdersGetReasonsAndTheDispatcherKeepsItsRange) {
+  sim::World w(scenario(R"(
+world: {width: 4000, height: 200, cell: 4}
+map:
+  polygons:
+    - {box: [100, 100, 140, 140], height: 100}
+bases:
+  - {position: [10, 10], drones: 2}
+drone: {battery_wh: 60, max_payload: 2}
+orders:
+  - {id: near, to: [300, 50]}
+)"));
+  EXPECT_EQ(w.submit(order("inside", {120, 120})).reason, "destination is inside an obstacle");
+  EXPECT_EQ(w.submit(order("outside", {-5, 10})).reason, "destination is outside the map");
+  EXPECT_NE(w.submit(order("heavy", {300, 20}, 5.0)).reason.find("exceeds the drones' maximum"), std::string::npos);
+  EXPECT_EQ(w.submit(order("far", {3990, 100})).reason, "beyond every drone's range from its base");
+  EXPECT_EQ(w.submit(order("near", {200, 20})).reason, "duplicate order id 'near'");
+  EXPECT_TRUE(w.submit(order("ok", {400, 150})).accepted);
+  run(w);
+  EXPECT_EQ(w.metrics().delivered, 2);
+  EXPECT_EQ(w.metrics().failures, 0);  // never sent out beyond its battery
+}
+
+TEST(World, TimedEventsChangeTheWorld) {
+  sim::World w(scenario(R"(
+world: {width: 200, height: 100, cell: 2}
+map: {polygons: []}
+bases:
+  - {position: [10, 50], drones: 2}
+orders:
+  - {id: a, to: [190, 50]}
+events:
+  - {time: 5, add_obstacle: {box: [90, 0, 110, 90], height: 100}}
+  - {time: 6, fail_drone: 1}
+)"));
+  const std::string log = run(w);
+  EXPECT_EQ(count(log, "obstacle_added"), 1u);
+  EXPECT_EQ(count(log, "\"failure\",\"drone\":1"), 1u);
+  EXPECT_EQ(w.metrics().delivered, 1);
+  EXPECT_EQ(w.metrics().collisions, 0);
+}
+
+TEST(World, PapersLayerHeuristicPicksTheLayerWithFewestObstacles) {
+  // Low buildings everywhere on the way: the higher layer sees none of them.
+  sim::World w(scenario(R"(
+world: {width: 200, height: 100, cell: 2}
+map:
+  polygons:
+    - {box: [40, 20, 60, 80], height: 40}
+    - {box: [100, 20, 120, 80], height: 40}
+bases:
+  - {position: [10, 50], drones: 1}
+layers: [30, 60]
+orders:
+  - {id: a, to: [190, 50]}
+)"));
+  const std::string log = run(w);
+  EXPECT_NE(log.find("\"altitude_changed\",\"drone\":0"), std::string::npos);
+  EXPECT_NE(log.find("30.0 m -> 60.0 m"), std::string::npos);
+  const sim::Metrics m = w.metrics();
+  ASSERT_EQ(m.delivered, 1);
+  EXPECT_NEAR(m.per_order[0].distance_m, 180.0, 0.5);  // straight over the low roofs
+}

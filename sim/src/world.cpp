@@ -131,6 +131,7 @@ struct Drone {
   double flown = 0;                // metres flown on this journey
   int replans = 0;
   int waits = 0;                   // consecutive waits for a moving obstacle
+  std::vector<std::unique_ptr<planner::Planner>> memory;  // what it has perceived, per layer
   double energy_at_takeoff = 0;
   double busy_time = 0;
 };
@@ -299,7 +300,7 @@ struct World::Impl {
     fd.filter.categoryBits = kDroneBit0;
     fd.filter.maskBits = static_cast<std::uint16_t>(kDroneBit0 | 1u);
     d.body->CreateFixture(&fd);
-    drones.push_back(d);
+    drones.push_back(std::move(d));
   }
 
   void set_layer(Drone& d, int layer) {
@@ -655,56 +656,133 @@ struct World::Impl {
     return true;
   }
 
-  // At a stop (or after takeoff): choose the layer, perceive, plan the next leg.
+  // What the drone has perceived, per layer, as the grid of a planner over the
+  // whole map: cells it has not seen are free (the free-space assumption),
+  // cells it has seen hold what it saw, updated in place at every stop.
+  planner::Planner& memory(Drone& d, std::size_t layer) {
+    if (d.memory.size() < sc.layers.size()) d.memory.resize(sc.layers.size());
+    auto& m = d.memory[layer];
+    if (!m) {
+      planner::PlannerDef def;
+      def.clearance_m = sc.drone.radius + sc.clearance;
+      m = std::make_unique<planner::Planner>(planner::Grid(truth.width() * refine, truth.height() * refine, truth.cell_size() / refine), def);
+    }
+    return *m;
+  }
+  void remember(Drone& d) {
+    const int k = refine;
+    const double p = truth.cell_size() / k, R = sc.perception_radius;
+    const Vec2 c = d.view.position;
+    const int x0 = std::max(0, static_cast<int>(std::floor((c.x() - R) / p))), y0 = std::max(0, static_cast<int>(std::floor((c.y() - R) / p)));
+    const int x1 = std::min(truth.width() * k - 1, static_cast<int>(std::floor((c.x() + R) / p)));
+    const int y1 = std::min(truth.height() * k - 1, static_cast<int>(std::floor((c.y() + R) / p)));
+    for (std::size_t layer = 0; layer < sc.layers.size(); ++layer) {
+      planner::Planner& m = memory(d, layer);
+      std::vector<planner::CellChange> changes;
+      for (int y = y0; y <= y1; ++y)
+        for (int x = x0; x <= x1; ++x) {
+          if ((Vec2((x + 0.5) * p, (y + 0.5) * p) - c).norm() > R) continue;
+          const bool b = truth.blocked(x / k, y / k) && truth.obstacle_height(x / k, y / k) > sc.layers[layer];
+          if (m.grid().blocked(x, y) != b) changes.push_back({{x, y}, b, 1e9});
+        }
+      m.update(changes);
+    }
+  }
+
+  // The next leg on `layer`: the path through what the drone has perceived (the
+  // unseen taken as free) to the goal, flown as far as it stays in the window.
+  // The leg itself is planned in the window, with movers where they will be.
+  // Returns the leg, or nothing with `why`; `static_ok` tells whether the leg
+  // would exist without the movers.
+  std::optional<std::vector<Vec2>> leg_toward_goal(Drone& d, std::size_t layer, bool& final_leg, std::string& why, bool* static_ok, double* length) {
+    planner::PlanResult route = timed_plan(memory(d, layer), d.view.position, d.goal);
+    if (!route.found()) {
+      why = "no path to the goal through what it has perceived";
+      return std::nullopt;
+    }
+    // Where the route leaves the window (a little inside its edge).
+    const double q = truth.cell_size() / refine, R = sc.perception_radius;
+    const double rho = std::max(q, R - (sc.drone.radius + sc.clearance) - 3 * q);
+    const Vec2 c = d.view.position;
+    Vec2 exit = d.goal;
+    final_leg = true;
+    for (std::size_t i = 0; i + 1 < route.waypoints.size(); ++i) {
+      const Vec2 a = route.waypoints[i], b = route.waypoints[i + 1];
+      if ((b - c).norm() <= rho) continue;
+      // First crossing of |a + t (b - a) - c| = rho with t in [0, 1]; a is inside.
+      const Vec2 u = b - a, f = a - c;
+      const double A = u.squaredNorm(), B = 2 * f.dot(u), C = f.squaredNorm() - rho * rho;
+      const double t = A > 0 ? (-B + std::sqrt(std::max(0.0, B * B - 4 * A * C))) / (2 * A) : 0;
+      exit = a + std::clamp(t, 0.0, 1.0) * u;
+      final_leg = false;
+      break;
+    }
+    const double alt = sc.layers[layer];
+    auto plan_leg = [&](bool with_movers) -> planner::PlanResult {
+      const Window w = perceive(d, alt, with_movers);
+      planner::PlannerDef def;
+      def.clearance_m = sc.drone.radius + sc.clearance;
+      planner::Planner pl(w.grid, def);
+      planner::PlanResult r = timed_plan(pl, d.view.position - w.origin, exit - w.origin);
+      for (Vec2& v : r.waypoints) v += w.origin;
+      return r;
+    };
+    planner::PlanResult leg = plan_leg(true);
+    if (static_ok) {
+      const bool with = leg.found();
+      planner::PlanResult bare = moving.empty() && drones.size() < 2 ? leg : plan_leg(false);
+      *static_ok = bare.found() && (!with || leg.length > 1.2 * bare.length + 2 * q);
+    }
+    if (!leg.found()) {
+      why = leg.status == planner::Status::invalid_endpoint ? leg.reason : "movers block the way out of the window";
+      return std::nullopt;
+    }
+    if (length) *length = leg.length + (route.length - (exit - route.waypoints.front()).norm());
+    return leg.waypoints;
+  }
+
+  // At a stop (or after takeoff): remember what it sees, choose the layer,
+  // plan the next leg.
   void perceive_and_plan(Drone& d) {
+    remember(d);
     int layer = d.layer;
-    Window w;
-    std::optional<std::vector<Vec2>> legs;
-    bool final_leg = false;
-    std::string why;
     if (sc.layer_by_fewest_cells) {
       // The paper's heuristic: the altitude whose window has the fewest obstacle cells.
       int best_cells = -1;
       for (std::size_t k = 0; k < sc.layers.size(); ++k) {
         if (!can_start(d, sc.layers[k])) continue;  // it cannot change to a layer it would be stuck on
-        Window wk = perceive(d, sc.layers[k]);
-        if (best_cells < 0 || wk.blocked < best_cells) { best_cells = wk.blocked; layer = static_cast<int>(k); w = std::move(wk); }
-      }
-      if (best_cells < 0) w = perceive(d, sc.layers[static_cast<std::size_t>(layer)]);  // stuck everywhere: try where it is
-      double score = 0;
-      legs = plan_in_window(d, w, final_leg, why, &score);
-      if (!moving.empty() && d.waits < kMaxWaits) {
-        // Blocked, or sent far round, only by where moving obstacles may be:
-        // hover and look again rather than wander off.
-        bool f2 = false;
-        std::string w2;
-        double static_score = 0;
-        if (plan_in_window(d, perceive(d, sc.layers[static_cast<std::size_t>(layer)], false), f2, w2, &static_score) &&
-            (!legs || score > 1.2 * static_score + 2 * truth.cell_size())) {
-          ++d.waits;
-          emit(EventType::replanned, d.view.id, d.view.order, "waiting for a moving obstacle", d.view.position);
-          start_phase(d, Phase::perceive, sc.perception_time);
-          return;
-        }
+        const int cells = perceive(d, sc.layers[k], false).blocked;
+        if (best_cells < 0 || cells < best_cells) { best_cells = cells; layer = static_cast<int>(k); }
       }
     } else {
-      // The alternative: plan on every layer, take the shortest including the climb.
+      // The alternative: the shortest way on every layer, with the climb.
       double best = std::numeric_limits<double>::infinity();
       for (std::size_t k = 0; k < sc.layers.size(); ++k) {
         if (!can_start(d, sc.layers[k])) continue;
-        Window wk = perceive(d, sc.layers[k]);
-        bool fk = false;
-        std::string wy;
-        auto lk = plan_in_window(d, wk, fk, wy);
-        if (!lk) { if (why.empty()) why = wy; continue; }
-        double len = 0;
-        for (std::size_t i = 0; i + 1 < lk->size(); ++i) len += ((*lk)[i + 1] - (*lk)[i]).norm();
-        len += (d.goal - lk->back()).norm();
-        len += std::abs(sc.layers[k] - d.view.altitude) * sc.drone.cruise_speed / sc.drone.climb_rate;
-        if (len < best) { best = len; layer = static_cast<int>(k); legs = lk; final_leg = fk; }
+        const planner::PlanResult r = timed_plan(memory(d, k), d.view.position, d.goal);
+        if (!r.found()) continue;
+        const double len = r.length + std::abs(sc.layers[k] - d.view.altitude) * sc.drone.cruise_speed / sc.drone.climb_rate;
+        if (len < best) { best = len; layer = static_cast<int>(k); }
       }
     }
-    if (!legs) { fail(d, why.empty() ? "no path" : why); return; }
+    bool final_leg = false, static_ok = false;
+    std::string why;
+    auto legs = leg_toward_goal(d, static_cast<std::size_t>(layer), final_leg, why, &static_ok, nullptr);
+    if (static_ok && d.waits < kMaxWaits) {
+      // Blocked, or sent far round, only by where movers may be: hover and
+      // look again rather than wander off.
+      ++d.waits;
+      emit(EventType::replanned, d.view.id, d.view.order, "waiting for a moving obstacle", d.view.position);
+      start_phase(d, Phase::perceive, sc.perception_time);
+      return;
+    }
+    if (!legs) {
+      // Still blocked after waiting: take the best greedy stop on the window's edge.
+      const Window w = perceive(d, sc.layers[static_cast<std::size_t>(layer)]);
+      std::string why2;
+      legs = plan_in_window(d, w, final_leg, why2);
+      if (!legs) { fail(d, why.empty() ? why2 : why); return; }
+    }
     if (layer != d.layer || d.view.altitude != sc.layers[static_cast<std::size_t>(layer)]) {
       char buf[64];
       std::snprintf(buf, sizeof buf, "%.1f m -> %.1f m", d.view.altitude, sc.layers[static_cast<std::size_t>(layer)]);

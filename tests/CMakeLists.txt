@@ -37,3 +37,15 @@ add_executable(sim_tests sim/scenario_test.cpp sim/world_test.cpp)
 target_link_libraries(sim_tests PRIVATE autodrone::sim GTest::gtest_main autodrone_warnings)
 target_compile_definitions(sim_tests PRIVATE AUTODRONE_MAPS_DIR="${PROJECT_SOURCE_DIR}/scenarios/maps")
 gtest_discover_tests(sim_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS sim)
+
+# Every shipped delivery scenario runs headless and must meet its expect: block.
+file(GLOB delivery_scenarios ${PROJECT_SOURCE_DIR}/scenarios/delivery/*.yaml)
+foreach(s ${delivery_scenarios})
+  get_filename_component(name ${s} NAME_WE)
+  add_test(NAME scenario.${name} COMMAND autodrone-server --scenario ${s} --no-dds --fast --until-done --quiet
+           --report ${CMAKE_CURRENT_BINARY_DIR}/scenario-${name}.json --events ${CMAKE_CURRENT_BINARY_DIR}/scenario-${name}.jsonl)
+  set_tests_properties(scenario.${name} PROPERTIES LABELS scenario TIMEOUT 600)
+endforeach()
+
+add_test(NAME cli.server_bad_inputs COMMAND ${CMAKE_COMMAND} -DSERVER=$<TARGET_FILE:autodrone-server>
+         -DWORK=${CMAKE_CURRENT_BINARY_DIR}/server-cli -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/server_cli_test.cmake)

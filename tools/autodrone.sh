@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # AutoDrone's one entry point for a fresh Debian 12 machine.
-#   tools/autodrone.sh run    install what is missing, build, run the main job
+#   tools/autodrone.sh run    install what is missing, build, run the default scenario
 #   tools/autodrone.sh test   install what is missing, build (CI preset), run every test
 #   tools/autodrone.sh bench  install, build, run the benchmarks (figures, CSV, SVG in build/bench/)
 set -euo pipefail
@@ -37,16 +37,12 @@ case "$cmd" in
     install_missing
     build dev
     mkdir -p build/out
-    # Until the simulation lands, the main job is the planner: the paper's
-    # Fig. 3(a) layout with its method, then a long query on a game map.
-    echo "== the paper's Fig. 3(a) layout, paper method (SVG: build/out/fig3a.svg)"
+    echo "== the default scenario: scenarios/delivery/small-city.yaml (report and events in build/out/)"
+    build/bin/autodrone-server --scenario scenarios/delivery/small-city.yaml --no-dds --fast --until-done \
+      --report build/out/small-city.report.json --events build/out/small-city.events.jsonl
+    echo "== the planner on the paper's Fig. 3(a) layout (SVG: build/out/fig3a.svg)"
     build/bin/autodrone-plan --map scenarios/maps/paper/fig3a.txt --cell-size 3 --from 0,0 --to 18,12 \
       --method paper --svg build/out/fig3a.svg
-    echo "== dao/den520d.map, fast method (SVG: build/out/den520d.svg)"
-    build/bin/autodrone-plan --map scenarios/maps/dao/den520d.map --from 244.5,254.5 --to 18.5,52.5 \
-      --svg build/out/den520d.svg
-    echo "== every query of dao/den520d.map.scen"
-    build/bin/autodrone-plan --map scenarios/maps/dao/den520d.map --scen scenarios/maps/dao/den520d.map.scen --json | tail -1
     ;;
   test)
     install_missing
@@ -56,7 +52,7 @@ case "$cmd" in
     if [ "${AUTODRONE_SKIP_ASAN:-0}" != 1 ]; then
       build asan
       echo "== tests under ASan + UBSan"
-      (cd build/asan && ctest --output-on-failure -j "$(nproc)" --timeout 1800 -L planner)
+      (cd build/asan && ctest --output-on-failure -j "$(nproc)" --timeout 1800 -L 'planner|sim')
     fi
     ;;
   bench)

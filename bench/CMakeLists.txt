@@ -1,3 +1,5 @@
 add_executable(autodrone-bench-planner planner_bench.cpp)
 target_link_libraries(autodrone-bench-planner PRIVATE autodrone::planner CLI11::CLI11 autodrone_warnings)
 target_compile_definitions(autodrone-bench-planner PRIVATE AUTODRONE_MAPS_DIR="${PROJECT_SOURCE_DIR}/scenarios/maps")
+add_executable(autodrone-bench-sim sim_bench.cpp)
+target_link_libraries(autodrone-bench-sim PRIVATE autodrone::sim CLI11::CLI11 autodrone_warnings)

@@ -143,7 +143,7 @@ ScenarioDef parse_scenario(const std::string& text, const std::string& source, c
   }
   const Field top{root, "", &source};
   top.expect_map({"name", "seed", "step_hz", "end_time", "world", "map", "bases", "drone", "perception", "layers", "layer_choice",
-                  "clearance", "orders", "order_stream", "moving_obstacles", "events", "expect"});
+                  "clearance", "memory", "orders", "order_stream", "moving_obstacles", "events", "expect"});
   ScenarioDef s;
   s.source = source;
   s.name = top.has("name") ? top["name"].text() : std::filesystem::path(source).stem().string();
@@ -240,6 +240,11 @@ ScenarioDef parse_scenario(const std::string& text, const std::string& source, c
     s.layer_by_fewest_cells = c == "fewest_cells";
   }
   s.clearance = top.number_or("clearance", s.clearance, 0.0, 100);
+  if (top.has("memory")) {
+    const std::string m = top["memory"].text();
+    if (m != "drone" && m != "fleet") top["memory"].fail("expected drone or fleet");
+    s.fleet_memory = m == "fleet";
+  }
 
   // Orders.
   std::set<std::string> ids;

@@ -184,10 +184,39 @@ struct World::Impl {
   std::vector<std::size_t> timed_order;  // scenario events sorted by time
   std::size_t next_timed = 0;
   int collisions = 0, separation_losses = 0, failures = 0;
-  std::vector<std::vector<char>> separated;  // pairs currently too close (by drone, lazily)
+  std::vector<std::pair<int, int>> separated;  // pairs currently too close, sorted
   std::vector<double> planner_us;
   std::map<int, std::unique_ptr<planner::Planner>> global;  // full-knowledge planner per layer
   int refine = 1;  // perception and planning at the map's precision / refine
+  std::vector<std::unique_ptr<planner::Planner>> fleet_memory;  // memory: fleet
+  // Airborne drones by cell of a uniform grid, rebuilt every step, for the
+  // queries that would otherwise look at every pair.
+  double hash_cell = 50;
+  int hash_cols = 1;
+  std::vector<std::pair<std::int64_t, int>> hashed;  // (cell key, drone), sorted
+  void rebuild_hash() {
+    hashed.clear();
+    for (const Drone& d : drones)
+      if (d.view.phase != Phase::idle && d.view.phase != Phase::charging && d.view.phase != Phase::failed)
+        hashed.emplace_back(key_of(d.view.position), d.view.id);
+    std::sort(hashed.begin(), hashed.end());
+  }
+  std::int64_t key_of(const Vec2& p) const {
+    const auto cx = static_cast<std::int64_t>(std::floor(p.x() / hash_cell)), cy = static_cast<std::int64_t>(std::floor(p.y() / hash_cell));
+    return cy * hash_cols + cx;
+  }
+  // Calls f(drone) for the active drones that may lie within r of p.
+  template <class F>
+  void near(const Vec2& p, double r, F&& f) const {
+    const auto x0 = static_cast<std::int64_t>(std::floor((p.x() - r) / hash_cell)), x1 = static_cast<std::int64_t>(std::floor((p.x() + r) / hash_cell));
+    const auto y0 = static_cast<std::int64_t>(std::floor((p.y() - r) / hash_cell)), y1 = static_cast<std::int64_t>(std::floor((p.y() + r) / hash_cell));
+    for (auto cy = y0; cy <= y1; ++cy)
+      for (auto cx = std::max<std::int64_t>(x0, 0); cx <= std::min<std::int64_t>(x1, hash_cols - 1); ++cx) {
+        const std::int64_t k = cy * hash_cols + cx;
+        auto it = std::lower_bound(hashed.begin(), hashed.end(), std::make_pair(k, -1));
+        for (; it != hashed.end() && it->first == k; ++it) f(drones[static_cast<std::size_t>(it->second)]);
+      }
+  }
 
   explicit Impl(const ScenarioDef& s) : sc(s), truth(s.map), dt(1.0 / s.step_hz), rng(s.seed) {
     // Conservative inflation blocks whole cells, so a clearance needs cells
@@ -195,6 +224,7 @@ struct World::Impl {
     if (sc.perception_cell > 0) refine = static_cast<int>(std::lround(truth.cell_size() / sc.perception_cell));
     else refine = std::clamp(static_cast<int>(std::ceil(truth.cell_size() / (sc.drone.radius + sc.clearance) - 1e-9)), 1, 4);
     world.SetContactListener(&contacts);
+    hash_cols = static_cast<int>(std::ceil(truth.width_m() / hash_cell)) + 1;
     build_statics();
     for (const MovingObstacleDef& m : sc.moving) add_moving(m);
     int id = 0;
@@ -415,22 +445,30 @@ struct World::Impl {
       if (x.release != y.release) return x.release < y.release;
       return x.id < y.id;
     });
+    if (waiting.empty()) return;
     // A base launches one drone at a time: the next waits until the last one
     // (and anything else airborne) has cleared the pad.
     const double pad = 2 * (sc.drone.radius + sc.clearance) + sc.drone.radius;
     std::vector<char> pad_busy(sc.bases.size(), 0);
+    std::vector<int> idle;
+    for (const Drone& d : drones) {
+      const Phase ph = d.view.phase;
+      if (ph == Phase::idle || ph == Phase::charging) idle.push_back(d.view.id);
+      if (ph == Phase::takeoff || ph == Phase::land || (ph == Phase::cruise && !d.outbound && d.final_leg))
+        pad_busy[static_cast<std::size_t>(d.view.base)] = 1;  // launching, landing, or on final approach
+    }
+    if (idle.empty()) return;
     for (std::size_t b = 0; b < sc.bases.size(); ++b)
-      for (const Drone& d : drones)
-        if ((d.view.phase == Phase::takeoff || d.view.phase == Phase::land || (d.view.phase == Phase::cruise && !d.outbound && d.final_leg)) &&
-            d.view.base == static_cast<int>(b))
-          pad_busy[b] = 1;  // launching, landing, or on final approach
-        else if (d.body->IsEnabled() && (d.view.position - sc.bases[b].position).norm() < pad) pad_busy[b] = 1;
+      near(sc.bases[b].position, pad, [&](const Drone& d) {
+        if (d.body->IsEnabled() && (d.view.position - sc.bases[b].position).norm() < pad) pad_busy[b] = 1;
+      });
     for (std::size_t oi : waiting) {
       Order& o = orders[oi];
       int best = -1;
       double best_d = 0;
-      for (Drone& d : drones) {
-        if (d.view.phase != Phase::idle && d.view.phase != Phase::charging) continue;
+      for (int id : idle) {
+        Drone& d = drones[static_cast<std::size_t>(id)];
+        if (d.view.phase != Phase::idle && d.view.phase != Phase::charging) continue;  // taken by an earlier order
         if (pad_busy[static_cast<std::size_t>(d.view.base)]) continue;
         const double dist = (o.def.destination - d.view.position).norm();
         const double need = round_trip_wh(dist, o.def.payload) + sc.drone.reserve * sc.drone.battery_wh;
@@ -488,12 +526,12 @@ struct World::Impl {
     double hx, hy;   // half extents, m
     double speed;    // m/s, for the growing margin
   };
-  std::vector<Mover> movers_for(const Drone& self, double altitude) const {
+  std::vector<Mover> movers_for(const Drone& self, double altitude, double range) const {
     std::vector<Mover> out;
     for (const Moving& m : moving)
       if (m.def.height > altitude) out.push_back({m.pos, m.vel, m.def.width / 2, m.def.depth / 2, m.def.speed});
-    for (const Drone& o : drones) {
-      if (o.view.id == self.view.id || (o.view.position - self.view.position).norm() <= 2 * (sc.drone.radius + sc.clearance)) continue;
+    near(self.view.position, range, [&](const Drone& o) {
+      if (o.view.id == self.view.id || (o.view.position - self.view.position).norm() <= 2 * (sc.drone.radius + sc.clearance)) return;
       // A drone climbing or descending holds its column at every altitude, and
       // so does one in the air over a base: it is about to go through them all.
       const Phase ph = o.view.phase;
@@ -502,7 +540,7 @@ struct World::Impl {
         for (const BaseDef& b : sc.bases) vertical |= (o.view.position - b.position).norm() < 3 * (2 * (sc.drone.radius + sc.clearance) + sc.drone.radius);
       if ((o.body->IsEnabled() && o.view.altitude == altitude) || vertical)
         out.push_back({o.view.position, o.view.velocity, sc.drone.radius, sc.drone.radius, o.view.velocity.norm()});
-    }
+    });
     return out;
   }
 
@@ -524,29 +562,43 @@ struct World::Impl {
     const int x1 = std::min(W - 1, static_cast<int>(std::floor((c.x() + R) / p)));
     const int y1 = std::min(H - 1, static_cast<int>(std::floor((c.y() + R) / p)));
     Window w{planner::Grid(x1 - x0 + 1, y1 - y0 + 1, p), {x0 * p, y0 * p}, 0};
-    const std::vector<Mover> movers = with_moving ? movers_for(d, altitude) : std::vector<Mover>{};
+    // Drones farther than the radius plus how far they fly in the look-ahead cannot matter.
+    const double range = R + sc.drone.cruise_speed * (1.5 * R / sc.drone.cruise_speed + 2.0);
+    const std::vector<Mover> movers = with_moving ? movers_for(d, altitude, range) : std::vector<Mover>{};
     for (int y = y0; y <= y1; ++y)
       for (int x = x0; x <= x1; ++x) {
         const Vec2 centre((x + 0.5) * p, (y + 0.5) * p);
         if ((centre - c).norm() > R) { w.grid.set(x - x0, y - y0, true, 1e9); continue; }
         bool b = truth.blocked(x / k, y / k) && truth.obstacle_height(x / k, y / k) > altitude;
-        // Movers are tracked: where one will be while the drone is near this
-        // cell is predicted from its current velocity, over the window from
-        // half to one and a half times the drone's straight-line arrival time
-        // (plus 2 s), with a margin growing with time.
-        const double arrival = (centre - c).norm() / sc.drone.cruise_speed;
-        const double t_lo = 0.5 * arrival, t_hi = 1.5 * arrival + 2.0;
-        for (const Mover& m : movers) {
-          if (b) break;
-          const Vec2 a = m.pos + m.vel * t_lo, e = m.pos + m.vel * t_hi;
-          const double margin = 1.0 + 0.25 * m.speed * t_hi + p / 2;
-          const double hx = m.hx + margin, hy = m.hy + margin;
-          if (centre.x() > std::min(a.x(), e.x()) - hx && centre.x() < std::max(a.x(), e.x()) + hx &&
-              centre.y() > std::min(a.y(), e.y()) - hy && centre.y() < std::max(a.y(), e.y()) + hy)
-            b = true;
-        }
         if (b) { w.grid.set(x - x0, y - y0, true, 1e9); ++w.blocked; }
       }
+    // Movers are tracked: where one will be while the drone is near it is
+    // predicted from its current velocity, over the window from half to one
+    // and a half times the drone's straight-line arrival time there (plus 2 s),
+    // with a margin growing with time. The arrival times span the distances
+    // from the drone to the mover's predicted box.
+    for (const Mover& m : movers) {
+      const double ext = std::hypot(m.hx, m.hy);
+      const double d_near = std::max(0.0, (m.pos - c).norm() - ext);
+      const double t_lo = 0.5 * d_near / sc.drone.cruise_speed;
+      double t_hi = 2.0;
+      for (int it = 0; it < 3; ++it) {  // the box grows with t_hi, and t_hi with the box's far side
+        const double far = (m.pos - c).norm() + ext + m.vel.norm() * t_hi + 1.0 + 0.25 * m.speed * t_hi;
+        t_hi = 1.5 * std::min(far, 2 * R) / sc.drone.cruise_speed + 2.0;
+      }
+      const Vec2 a = m.pos + m.vel * t_lo, e = m.pos + m.vel * t_hi;
+      const double margin = 1.0 + 0.25 * m.speed * t_hi + p / 2;
+      const double bx0 = std::min(a.x(), e.x()) - m.hx - margin, bx1 = std::max(a.x(), e.x()) + m.hx + margin;
+      const double by0 = std::min(a.y(), e.y()) - m.hy - margin, by1 = std::max(a.y(), e.y()) + m.hy + margin;
+      const int cx0 = std::max(x0, static_cast<int>(std::ceil(bx0 / p - 0.5))), cx1 = std::min(x1, static_cast<int>(std::floor(bx1 / p - 0.5)));
+      const int cy0 = std::max(y0, static_cast<int>(std::ceil(by0 / p - 0.5))), cy1 = std::min(y1, static_cast<int>(std::floor(by1 / p - 0.5)));
+      for (int y = cy0; y <= cy1; ++y)
+        for (int x = cx0; x <= cx1; ++x) {
+          const double cxm = (x + 0.5) * p, cym = (y + 0.5) * p;
+          if (cxm <= bx0 || cxm >= bx1 || cym <= by0 || cym >= by1) continue;  // cell centres strictly inside, as before
+          if (!w.grid.blocked(x - x0, y - y0)) w.grid.set(x - x0, y - y0, true, 1e9);
+        }
+    }
     return w;
   }
 
@@ -660,8 +712,9 @@ struct World::Impl {
   // whole map: cells it has not seen are free (the free-space assumption),
   // cells it has seen hold what it saw, updated in place at every stop.
   planner::Planner& memory(Drone& d, std::size_t layer) {
-    if (d.memory.size() < sc.layers.size()) d.memory.resize(sc.layers.size());
-    auto& m = d.memory[layer];
+    auto& slots = sc.fleet_memory ? fleet_memory : d.memory;
+    if (slots.size() < sc.layers.size()) slots.resize(sc.layers.size());
+    auto& m = slots[layer];
     if (!m) {
       planner::PlannerDef def;
       def.clearance_m = sc.drone.radius + sc.clearance;
@@ -730,7 +783,8 @@ struct World::Impl {
     planner::PlanResult leg = plan_leg(true);
     if (static_ok) {
       const bool with = leg.found();
-      planner::PlanResult bare = moving.empty() && drones.size() < 2 ? leg : plan_leg(false);
+      const bool movers_near = !movers_for(d, alt, 2 * R + 3 * sc.drone.cruise_speed).empty();
+      planner::PlanResult bare = movers_near ? plan_leg(false) : leg;
       *static_ok = bare.found() && (!with || leg.length > 1.2 * bare.length + 2 * q);
     }
     if (!leg.found()) {
@@ -802,7 +856,7 @@ struct World::Impl {
   // clearance and by how far it moves in 2 s, meets the next 3 s of the path,
   // brake and replan at once.
   bool threatened(const Drone& d) const {
-    const std::vector<Mover> movers = movers_for(d, d.view.altitude);
+    const std::vector<Mover> movers = movers_for(d, d.view.altitude, 2 * 3.0 * sc.drone.cruise_speed + 10);
     if (movers.empty()) return false;
     // Points of the path over the next 3 s, at 0.25 s intervals, at cruise speed.
     const double v = sc.drone.cruise_speed, step_t = 0.25;
@@ -824,6 +878,44 @@ struct World::Impl {
       }
     }
     return false;
+  }
+
+  // A hovering drone (perceiving, or waiting) that a mover will reach within
+  // 3 s moves out of the way: a short escape leg, free of static obstacles, in
+  // the direction that keeps farthest from the movers' predicted positions.
+  bool hover_threatened(const Drone& d) const {
+    for (const Mover& m : movers_for(d, d.view.altitude, 6 * sc.drone.cruise_speed)) {
+      for (double t = 0; t <= 3.0; t += 0.25) {
+        const Vec2 c = m.pos + m.vel * t;
+        const double grow = sc.drone.radius + sc.clearance + 0.5 + 0.1 * m.speed * t;
+        if (std::abs(d.view.position.x() - c.x()) < m.hx + grow && std::abs(d.view.position.y() - c.y()) < m.hy + grow) return true;
+      }
+    }
+    return false;
+  }
+  bool evade(Drone& d) {
+    const std::vector<Mover> ms = movers_for(d, d.view.altitude, 6 * sc.drone.cruise_speed);
+    const Window w = perceive(d, d.view.altitude, false);
+    const double step_out = 2 * (sc.drone.radius + sc.clearance) + 6;
+    double best = -1;
+    Vec2 target = d.view.position;
+    for (int k = 0; k < 16; ++k) {
+      const double a = 2 * std::numbers::pi * k / 16;
+      const Vec2 q = d.view.position + step_out * Vec2(std::cos(a), std::sin(a));
+      const std::vector<Vec2> seg{d.view.position - w.origin, q - w.origin};
+      if (!planner::path_is_free(w.grid.inflated(sc.drone.radius + sc.clearance), seg, true)) continue;
+      double worst = std::numeric_limits<double>::infinity();  // nearest approach of any mover over the next 5 s
+      for (const Mover& m : ms)
+        for (double t = 0; t <= 5.0; t += 0.5) worst = std::min(worst, (m.pos + m.vel * t - q).norm() - std::hypot(m.hx, m.hy));
+      if (worst > best) { best = worst; target = q; }
+    }
+    if (best < 0) return false;
+    d.legs = {d.view.position, target};
+    d.leg = 1;
+    d.final_leg = false;
+    emit(EventType::replanned, d.view.id, d.view.order, "evading a moving obstacle", target);
+    start_phase(d, Phase::cruise, 0);
+    return true;
   }
 
   // Flight controller: toward the next waypoint at cruise speed, slowing for
@@ -990,38 +1082,43 @@ struct World::Impl {
   void check_separation() {
     // Drones in the air on the same layer closer than twice their radius plus the clearance.
     const double min_sep = 2 * sc.drone.radius + sc.clearance;
-    if (separated.size() != drones.size()) separated.assign(drones.size(), std::vector<char>(drones.size(), 0));
-    for (std::size_t i = 0; i < drones.size(); ++i) {
-      const Drone& a = drones[i];
-      const bool ai = a.body->IsEnabled();
-      for (std::size_t j = i + 1; j < drones.size(); ++j) {
-        const Drone& b = drones[j];
-        const bool close = ai && b.body->IsEnabled() && a.layer == b.layer && (a.view.position - b.view.position).norm() < min_sep;
-        if (close && !separated[i][j]) {
-          ++separation_losses;
-          emit(EventType::separation_lost, a.view.id, a.view.order, "with drone " + std::to_string(b.view.id), a.view.position);
-        }
-        separated[i][j] = close;
-      }
+    std::vector<std::pair<int, int>> close_now;
+    for (const Drone& a : drones) {
+      if (!a.body->IsEnabled()) continue;
+      near(a.view.position, min_sep, [&](const Drone& b) {
+        if (b.view.id <= a.view.id || !b.body->IsEnabled() || a.layer != b.layer) return;
+        if ((a.view.position - b.view.position).norm() < min_sep) close_now.emplace_back(a.view.id, b.view.id);
+      });
     }
+    std::sort(close_now.begin(), close_now.end());
+    for (auto [i, j] : close_now)
+      if (!std::binary_search(separated.begin(), separated.end(), std::make_pair(i, j))) {
+        ++separation_losses;
+        const Drone& a = drones[static_cast<std::size_t>(i)];
+        emit(EventType::separation_lost, i, a.view.order, "with drone " + std::to_string(j), a.view.position);
+      }
+    separated = std::move(close_now);
   }
 
   void step() {
     events.clear();
     apply_timed_events();
+    rebuild_hash();
     release_orders();
-    dispatch();
+    // The dispatcher runs once a simulated second: an order waits at most 1 s.
+    if (step_count % static_cast<std::uint64_t>(std::max(1.0, std::round(sc.step_hz))) == 0) dispatch();
     move_obstacles();
     for (Drone& d : drones) {
-      const Vec2 before = d.view.position;
-      (void)before;
-      if (d.view.phase == Phase::cruise && !moving.empty() && threatened(d)) {
+      if (d.view.phase == Phase::cruise && (!moving.empty() || drones.size() > 1) && threatened(d)) {
         d.body->SetLinearVelocity(b2Vec2(0, 0));
         emit(EventType::replanned, d.view.id, d.view.order, "moving obstacle ahead", d.view.position);
         start_phase(d, Phase::perceive, 0.0);
         d.body->SetEnabled(true);
       } else if (d.view.phase == Phase::cruise) {
         fly(d);
+      } else if (d.view.phase == Phase::perceive && d.body->IsEnabled() && (!moving.empty() || drones.size() > 1) && hover_threatened(d) &&
+                 evade(d)) {
+        // moved out of the way; it perceives again where it stops
       }
       else if (d.view.phase != Phase::idle && d.view.phase != Phase::charging && d.view.phase != Phase::failed && now + 1e-9 >= d.phase_until)
         timed_phase_done(d);
@@ -1048,6 +1145,7 @@ struct World::Impl {
       d.view.next_waypoint = d.view.phase == Phase::cruise ? d.legs[d.leg] : d.view.position;
       drain(d);
     }
+    rebuild_hash();
     check_separation();
     for (std::size_t i = 0; i < drones.size(); ++i) views[i] = drones[i].view;
   }

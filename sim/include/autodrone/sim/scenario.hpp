@@ -105,6 +105,7 @@ struct ScenarioDef {
   std::vector<double> layers{30}; ///< cruise altitudes, m
   bool layer_by_fewest_cells = true;  ///< paper heuristic; false: plan every layer, take the shortest
   double clearance = 1.0;         ///< m kept from obstacles, beyond the drone's radius
+  bool fleet_memory = false;      ///< drones share what they perceive (memory: fleet), else each keeps its own
   double step_hz = 50;
   std::uint64_t seed = 1;
   double end_time = 3600;         ///< s; the run also ends when every order is settled

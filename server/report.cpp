@@ -31,6 +31,7 @@ nlohmann::json make_report(const sim::World& world, double wall_s, const std::ve
       {"on_time_rate", m.on_time_rate},
       {"greedy_ratio_mean", m.greedy_ratio_mean},
       {"greedy_ratio_max", m.greedy_ratio_max},
+      {"replans_by_reason", m.replans_by_reason},
       {"planner", {{"calls", m.planner_calls}, {"us_p50", m.planner_us_p50}, {"us_p99", m.planner_us_p99}}},
       {"expect_failed", failed},
       {"per_order", orders},

@@ -1,5 +1,6 @@
 #include "autodrone/sim/scenario.hpp"
 
+#include <stb/stb_image.h>
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
@@ -158,10 +159,25 @@ ScenarioDef parse_scenario(const std::string& text, const std::string& source, c
   const double cell = world.number_or("cell", 1.0, 1e-3, 1e4);
   const Field map = top["map"];
   if (!map.node) top.fail("needs map: with rows, movingai, or polygons");
-  map.expect_map({"rows", "movingai", "polygons", "height"});
+  map.expect_map({"rows", "movingai", "png", "threshold", "polygons", "height"});
   const double default_height = map.number_or("height", 1e9, 0.0);
   try {
-    if (map.has("movingai")) {
+    if (map.has("png")) {
+      // A bird's-eye image, one pixel per cell, top row first: pixels darker
+      // than the threshold (0..1 of full brightness) are obstacles, as in the
+      // paper's segmented images.
+      const std::filesystem::path file = base_dir / map["png"].text();
+      const double threshold = map.number_or("threshold", 0.5, 0.0, 1.0);
+      int w = 0, h = 0, channels = 0;
+      unsigned char* px = stbi_load(file.string().c_str(), &w, &h, &channels, 1);
+      if (!px) map["png"].fail(file.string() + ": cannot read the image (" + std::string(stbi_failure_reason()) + ")");
+      s.map = planner::Grid(w, h, cell);
+      for (int row = 0; row < h; ++row)
+        for (int x = 0; x < w; ++x)
+          if (px[static_cast<std::size_t>(row) * static_cast<std::size_t>(w) + static_cast<std::size_t>(x)] < threshold * 255.0)
+            s.map.set(x, h - 1 - row, true, default_height);
+      stbi_image_free(px);
+    } else if (map.has("movingai")) {
       s.map = planner::Grid::from_movingai(base_dir / map["movingai"].text(), cell, default_height);
     } else if (map.has("rows")) {
       s.map = planner::Grid::parse_ascii(map["rows"].text(), source + " map.rows", cell, default_height);
@@ -185,7 +201,7 @@ ScenarioDef parse_scenario(const std::string& text, const std::string& source, c
   if (bases.size() == 0) bases.fail("needs at least one base");
   for (std::size_t i = 0; i < bases.size(); ++i) {
     const Field b = bases.at(i);
-    b.expect_map({"name", "position", "drones"});
+    b.expect_map({"name", "position", "drones", "chargers"});
     BaseDef base;
     base.name = b.has("name") ? b["name"].text() : "base" + std::to_string(i);
     if (!b.has("position")) b.fail("needs position: [x, y]");
@@ -195,17 +211,19 @@ ScenarioDef parse_scenario(const std::string& text, const std::string& source, c
     if (s.map.blocked(std::min(cx, s.map.width() - 1), std::min(cy, s.map.height() - 1)))
       b["position"].fail("is inside an obstacle");
     base.drones = b.has("drones") ? b["drones"].integer(0, 100000) : 1;
+    base.chargers = b.has("chargers") ? b["chargers"].integer(0, 100000) : base.drones;
     s.bases.push_back(base);
   }
   if (top.has("drone")) {
     const Field d = top["drone"];
-    d.expect_map({"cruise_speed", "acceleration", "climb_rate", "descent_rate", "radius", "empty_mass", "max_payload", "battery_wh",
-                  "reserve", "charge_w"});
+    d.expect_map({"cruise_speed", "acceleration", "climb_rate", "descent_rate", "yaw_rate", "radius", "empty_mass", "max_payload",
+                  "battery_wh", "reserve", "charge_w"});
     DroneDef& dd = s.drone;
     dd.cruise_speed = d.number_or("cruise_speed", dd.cruise_speed, 0.1, 100);
     dd.acceleration = d.number_or("acceleration", dd.acceleration, 0.1, 100);
     dd.climb_rate = d.number_or("climb_rate", dd.climb_rate, 0.1, 50);
     dd.descent_rate = d.number_or("descent_rate", dd.descent_rate, 0.1, 50);
+    dd.yaw_rate = d.number_or("yaw_rate", dd.yaw_rate, 1, 3600);
     dd.radius = d.number_or("radius", dd.radius, 0.05, 10);
     dd.empty_mass = d.number_or("empty_mass", dd.empty_mass, 0.1, 1000);
     dd.max_payload = d.number_or("max_payload", dd.max_payload, 0.0, 1000);

@@ -132,6 +132,8 @@ struct Drone {
   int replans = 0;
   int waits = 0;                   // consecutive waits for a moving obstacle
   std::vector<std::unique_ptr<planner::Planner>> memory;  // what it has perceived, per layer
+  bool on_charger = false;
+  bool evading = false;  // flying an escape leg: not braked by the in-flight check
   double energy_at_takeoff = 0;
   double busy_time = 0;
 };
@@ -238,7 +240,9 @@ struct World::Impl {
     views.resize(drones.size());
   }
 
+  std::map<std::string, int> replans_by_reason;
   void emit(EventType t, int drone, const std::string& order, const std::string& detail, Vec2 where) {
+    if (t == EventType::replanned) ++replans_by_reason[detail];
     events.push_back({now, t, drone, order, detail, where});
   }
 
@@ -896,23 +900,35 @@ struct World::Impl {
   bool evade(Drone& d) {
     const std::vector<Mover> ms = movers_for(d, d.view.altitude, 6 * sc.drone.cruise_speed);
     const Window w = perceive(d, d.view.altitude, false);
-    const double step_out = 2 * (sc.drone.radius + sc.clearance) + 6;
-    double best = -1;
+    const planner::Grid free_space = w.grid.inflated(sc.drone.radius + sc.clearance);
+    const double r = sc.drone.radius + sc.clearance, a = sc.drone.acceleration, vmax = sc.drone.cruise_speed;
+    double best = -std::numeric_limits<double>::infinity();
     Vec2 target = d.view.position;
-    for (int k = 0; k < 16; ++k) {
-      const double a = 2 * std::numbers::pi * k / 16;
-      const Vec2 q = d.view.position + step_out * Vec2(std::cos(a), std::sin(a));
-      const std::vector<Vec2> seg{d.view.position - w.origin, q - w.origin};
-      if (!planner::path_is_free(w.grid.inflated(sc.drone.radius + sc.clearance), seg, true)) continue;
-      double worst = std::numeric_limits<double>::infinity();  // nearest approach of any mover over the next 5 s
-      for (const Mover& m : ms)
-        for (double t = 0; t <= 5.0; t += 0.5) worst = std::min(worst, (m.pos + m.vel * t - q).norm() - std::hypot(m.hx, m.hy));
-      if (worst > best) { best = worst; target = q; }
-    }
-    if (best < 0) return false;
+    for (double dist : {2 * r + 6, 2 * r + 14})
+      for (int k = 0; k < 16; ++k) {
+        const double ang = 2 * std::numbers::pi * k / 16;
+        const Vec2 dir(std::cos(ang), std::sin(ang)), q = d.view.position + dist * dir;
+        const std::vector<Vec2> seg{d.view.position - w.origin, q - w.origin};
+        if (!planner::path_is_free(free_space, seg, true)) continue;
+        // The closest the manoeuvre comes to any mover over the next 8 s: the
+        // drone accelerates along the leg, then hovers at its end.
+        double worst = std::numeric_limits<double>::infinity();
+        for (double t = 0; t <= 8.0; t += 0.25) {
+          const double travelled = std::min(dist, t < vmax / a ? 0.5 * a * t * t : vmax * vmax / (2 * a) + vmax * (t - vmax / a));
+          const Vec2 at = d.view.position + travelled * dir;
+          for (const Mover& m : ms) {
+            const Vec2 c = m.pos + m.vel * t;
+            const double gx = std::max(0.0, std::abs(at.x() - c.x()) - m.hx), gy = std::max(0.0, std::abs(at.y() - c.y()) - m.hy);
+            worst = std::min(worst, std::hypot(gx, gy) - r);
+          }
+        }
+        if (worst > best) { best = worst; target = q; }
+      }
+    if (target == d.view.position) return false;
     d.legs = {d.view.position, target};
     d.leg = 1;
     d.final_leg = false;
+    d.evading = true;
     emit(EventType::replanned, d.view.id, d.view.order, "evading a moving obstacle", target);
     start_phase(d, Phase::cruise, 0);
     return true;
@@ -939,6 +955,10 @@ struct World::Impl {
       const Vec2 next = d.legs[d.leg + 1] - wp;
       const double cosang = to.dot(next) / (dist * std::max(1e-9, next.norm()));
       v_turn = sc.drone.cruise_speed * std::max(0.15, 0.5 * (1 + cosang));
+      // The yaw rate bounds how fast it can turn: the turn takes angle / yaw_rate
+      // seconds, during which it should drift at most a metre off the corner.
+      const double turn_s = std::acos(std::clamp(cosang, -1.0, 1.0)) * 180 / std::numbers::pi / sc.drone.yaw_rate;
+      if (turn_s > 0) v_turn = std::min(v_turn, 1.0 / turn_s);
     }
     const double a = sc.drone.acceleration;
     double v = std::min({sc.drone.cruise_speed, std::sqrt(v_turn * v_turn + 2 * a * dist), speed + a * dt, dist / dt});
@@ -948,6 +968,7 @@ struct World::Impl {
 
   void arrive(Drone& d) {
     d.body->SetLinearVelocity(b2Vec2(0, 0));
+    d.evading = false;
     if (!d.final_leg) {
       d.stops.push_back(d.legs.back());
       emit(EventType::stop_reached, d.view.id, d.view.order, "", d.legs.back());
@@ -1016,6 +1037,7 @@ struct World::Impl {
       case Phase::takeoff: case Phase::climb: w = climb_power_w(mass(d), sc.drone.climb_rate); break;
       case Phase::perceive: case Phase::cruise: case Phase::deliver: case Phase::descend: case Phase::land: w = hover_power_w(mass(d)); break;
       case Phase::charging:
+        if (!d.on_charger) return;  // waiting for a free charger
         d.view.battery_wh = std::min(sc.drone.battery_wh, d.view.battery_wh + sc.drone.charge_w * dt / 3600);
         if (d.view.battery_wh >= sc.drone.battery_wh) { emit(EventType::charged, d.view.id, "", "", d.view.position); start_phase(d, Phase::idle, 0); }
         return;
@@ -1079,6 +1101,21 @@ struct World::Impl {
     }
   }
 
+  // Each base charges at most `chargers` drones at once; the others wait in
+  // id order. A drone leaving the charging phase frees its charger.
+  void assign_chargers() {
+    std::vector<int> used(sc.bases.size(), 0);
+    for (Drone& d : drones) {
+      if (d.view.phase != Phase::charging) d.on_charger = false;
+      if (d.on_charger) ++used[static_cast<std::size_t>(d.view.base)];
+    }
+    for (Drone& d : drones)
+      if (d.view.phase == Phase::charging && !d.on_charger && used[static_cast<std::size_t>(d.view.base)] < sc.bases[static_cast<std::size_t>(d.view.base)].chargers) {
+        d.on_charger = true;
+        ++used[static_cast<std::size_t>(d.view.base)];
+      }
+  }
+
   void check_separation() {
     // Drones in the air on the same layer closer than twice their radius plus the clearance.
     const double min_sep = 2 * sc.drone.radius + sc.clearance;
@@ -1109,7 +1146,7 @@ struct World::Impl {
     if (step_count % static_cast<std::uint64_t>(std::max(1.0, std::round(sc.step_hz))) == 0) dispatch();
     move_obstacles();
     for (Drone& d : drones) {
-      if (d.view.phase == Phase::cruise && (!moving.empty() || drones.size() > 1) && threatened(d)) {
+      if (d.view.phase == Phase::cruise && !d.evading && (!moving.empty() || drones.size() > 1) && threatened(d)) {
         d.body->SetLinearVelocity(b2Vec2(0, 0));
         emit(EventType::replanned, d.view.id, d.view.order, "moving obstacle ahead", d.view.position);
         start_phase(d, Phase::perceive, 0.0);
@@ -1145,6 +1182,7 @@ struct World::Impl {
       d.view.next_waypoint = d.view.phase == Phase::cruise ? d.legs[d.leg] : d.view.position;
       drain(d);
     }
+    assign_chargers();
     rebuild_hash();
     check_separation();
     for (std::size_t i = 0; i < drones.size(); ++i) views[i] = drones[i].view;
@@ -1243,6 +1281,7 @@ Metrics World::metrics() const {
   double busy = 0;
   for (const Drone& d : w.drones) busy += d.busy_time;
   m.utilisation = w.now > 0 && !w.drones.empty() ? busy / (w.now * static_cast<double>(w.drones.size())) : 0.0;
+  m.replans_by_reason = w.replans_by_reason;
   m.planner_calls = w.planner_us.size();
   m.planner_us_p50 = percentile(w.planner_us, 0.5);
   m.planner_us_p99 = percentile(w.planner_us, 0.99);

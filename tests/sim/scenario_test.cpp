@@ -1,6 +1,7 @@
 #include "autodrone/sim/scenario.hpp"
 
 #include <gtest/gtest.h>
+#include <stb/stb_image_write.h>
 
 namespace sim = autodrone::sim;
 
@@ -79,4 +80,24 @@ TEST(Scenario, MapFromPolygonsAndMovingAi) {
                                                  AUTODRONE_MAPS_DIR);
   EXPECT_EQ(m.map.width(), 49);
   EXPECT_NE(error_of("world: {cell: 1}\nmap: {movingai: nowhere.map}\nbases:\n  - {position: [1, 1]}\n").find("cannot open"), std::string::npos);
+}
+
+TEST(Scenario, BirdsEyePngDarkIsObstacle) {
+  // A 6 x 4 image, top row first: a dark block in the middle.
+  const std::string dir = testing::TempDir();
+  unsigned char px[4 * 6];
+  for (int i = 0; i < 24; ++i) px[i] = 230;
+  px[1 * 6 + 2] = px[1 * 6 + 3] = px[2 * 6 + 2] = 20;
+  ASSERT_NE(stbi_write_png((dir + "/rubble.png").c_str(), 6, 4, 1, px, 6), 0);
+  const sim::ScenarioDef s =
+      sim::parse_scenario("world: {cell: 5}\nmap: {png: rubble.png, height: 15}\nbases:\n  - {position: [2, 2]}\n", "png.yaml", dir);
+  EXPECT_EQ(s.map.width(), 6);
+  EXPECT_EQ(s.map.height(), 4);
+  EXPECT_DOUBLE_EQ(s.map.cell_size(), 5.0);
+  EXPECT_EQ(s.map.blocked_count(), 3u);
+  EXPECT_TRUE(s.map.blocked(2, 2));   // image row 1 is map row 2
+  EXPECT_TRUE(s.map.blocked(2, 1));
+  EXPECT_FALSE(s.map.blocked(3, 1));
+  EXPECT_DOUBLE_EQ(s.map.obstacle_height(3, 2), 15.0);
+  EXPECT_NE(error_of("world: {cell: 1}\nmap: {png: none.png}\nbases:\n  - {position: [1, 1]}\n").find("cannot read the image"), std::string::npos);
 }

@@ -219,3 +219,42 @@ orders:
   ASSERT_EQ(m.delivered, 1);
   EXPECT_NEAR(m.per_order[0].distance_m, 180.0, 0.5);  // straight over the low roofs
 }
+
+TEST(World, ChargersAreSharedInTurn) {
+  // Two drones, one charger: the second charges only once the first is full.
+  sim::World w(scenario(R"(
+world: {width: 200, height: 100, cell: 2}
+map: {polygons: []}
+bases:
+  - {position: [10, 50], drones: 2, chargers: 1}
+drone: {battery_wh: 60, charge_w: 600}
+orders:
+  - {id: a, to: [150, 50]}
+  - {id: b, to: [150, 20], release: 1}
+)"));
+  std::vector<std::pair<double, int>> charged;
+  while (w.time() < 3000) {  // past "finished": charging goes on at home
+    w.step();
+    for (const sim::Event& e : w.step_events())
+      if (e.type == sim::EventType::charged) charged.emplace_back(e.time, e.drone);
+  }
+  ASSERT_EQ(charged.size(), 2u);
+  // Each top-up takes about the same time; one charger means they do not overlap.
+  const sim::Metrics m = w.metrics();
+  EXPECT_EQ(m.delivered, 2);
+  double used[2] = {0, 0};
+  for (const sim::OrderMetrics& o : m.per_order) used[o.id == "a" ? 0 : 1] = o.energy_wh;
+  const double top_up_s = std::min(used[0], used[1]) * 3600 / 600;
+  EXPECT_GE(charged[1].first - charged[0].first, top_up_s - 1.0);
+}
+
+TEST(World, ReplansAreCountedByReason) {
+  sim::World w(scenario(kCity));
+  const std::string log = run(w);
+  const sim::Metrics m = w.metrics();
+  ASSERT_TRUE(m.replans_by_reason.count("to goal"));
+  int total = 0;
+  for (const auto& [reason, n] : m.replans_by_reason) total += n;
+  EXPECT_EQ(static_cast<std::size_t>(total), count(log, "\"replanned\""));
+  EXPECT_EQ(m.replans_by_reason.at("to goal"), static_cast<int>(count(log, "\"detail\":\"to goal\"")));
+}

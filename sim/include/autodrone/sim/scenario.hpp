@@ -27,6 +27,7 @@ struct DroneDef {
   double acceleration = 3.0;     ///< m/s^2
   double climb_rate = 3.0;       ///< m/s
   double descent_rate = 2.0;     ///< m/s
+  double yaw_rate = 90.0;        ///< deg/s: a turn of angle a at a waypoint takes at least a / yaw_rate
   double radius = 0.5;           ///< m
   double empty_mass = 2.0;       ///< kg, frame and battery
   double max_payload = 2.0;      ///< kg
@@ -39,6 +40,7 @@ struct BaseDef {
   std::string name;
   Vec2 position;
   int drones = 1;
+  int chargers = 1;  ///< drones that can charge at once (default: one per drone)
 };
 
 struct OrderDef {

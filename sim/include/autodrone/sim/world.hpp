@@ -8,6 +8,7 @@
 #include "autodrone/sim/scenario.hpp"
 
 #include <cstdint>
+#include <map>
 #include <memory>
 #include <span>
 #include <string>
@@ -84,6 +85,7 @@ struct Metrics {
   double utilisation = 0;      ///< fraction of drone time spent away from idle and charging
   double on_time_rate = 1;
   double greedy_ratio_mean = 0, greedy_ratio_max = 0;
+  std::map<std::string, int> replans_by_reason;  ///< "to stop", "to goal", "moving obstacle ahead", ...
   std::uint64_t planner_calls = 0;
   double planner_us_p50 = 0, planner_us_p99 = 0;  ///< wall-clock; not part of the event log
   std::vector<OrderMetrics> per_order;

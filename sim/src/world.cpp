@@ -581,6 +581,7 @@ struct World::Impl {
     // and a half times the drone's straight-line arrival time there (plus 2 s),
     // with a margin growing with time. The arrival times span the distances
     // from the drone to the mover's predicted box.
+    const double keep_free = 2 * (sc.drone.radius + sc.clearance) + 2 * p;
     for (const Mover& m : movers) {
       const double ext = std::hypot(m.hx, m.hy);
       const double d_near = std::max(0.0, (m.pos - c).norm() - ext);
@@ -600,6 +601,9 @@ struct World::Impl {
         for (int x = cx0; x <= cx1; ++x) {
           const double cxm = (x + 0.5) * p, cym = (y + 0.5) * p;
           if (cxm <= bx0 || cxm >= bx1 || cym <= by0 || cym >= by1) continue;  // cell centres strictly inside, as before
+          // Never around the drone itself: it can always start. What happens
+          // there in the next seconds is for the hover and in-flight checks.
+          if ((Vec2(cxm, cym) - c).norm() < keep_free) continue;
           if (!w.grid.blocked(x - x0, y - y0)) w.grid.set(x - x0, y - y0, true, 1e9);
         }
     }
@@ -695,6 +699,24 @@ struct World::Impl {
     if (best_path.empty()) { why = "no path out of the perceived window"; return std::nullopt; }
     if (score_out) *score_out = best;
     return to_world(best_path);
+  }
+
+  // Static obstacle cells in the drone's window, per layer, in one pass.
+  std::vector<int> obstacle_cells_per_layer(const Drone& d) const {
+    std::vector<int> counts(sc.layers.size(), 0);
+    const int k = refine;
+    const double p = truth.cell_size() / k, R = sc.perception_radius;
+    const Vec2 c = d.view.position;
+    const int x0 = std::max(0, static_cast<int>(std::floor((c.x() - R) / p))), y0 = std::max(0, static_cast<int>(std::floor((c.y() - R) / p)));
+    const int x1 = std::min(truth.width() * k - 1, static_cast<int>(std::floor((c.x() + R) / p)));
+    const int y1 = std::min(truth.height() * k - 1, static_cast<int>(std::floor((c.y() + R) / p)));
+    for (int y = y0; y <= y1; ++y)
+      for (int x = x0; x <= x1; ++x) {
+        if (!truth.blocked(x / k, y / k) || (Vec2((x + 0.5) * p, (y + 0.5) * p) - c).norm() > R) continue;
+        const double h = truth.obstacle_height(x / k, y / k);
+        for (std::size_t l = 0; l < sc.layers.size(); ++l) counts[l] += h > sc.layers[l];
+      }
+    return counts;
   }
 
   // The drone's position keeps its clearance from the static obstacles of a layer.
@@ -807,10 +829,10 @@ struct World::Impl {
     if (sc.layer_by_fewest_cells) {
       // The paper's heuristic: the altitude whose window has the fewest obstacle cells.
       int best_cells = -1;
+      const std::vector<int> counts = obstacle_cells_per_layer(d);
       for (std::size_t k = 0; k < sc.layers.size(); ++k) {
         if (!can_start(d, sc.layers[k])) continue;  // it cannot change to a layer it would be stuck on
-        const int cells = perceive(d, sc.layers[k], false).blocked;
-        if (best_cells < 0 || cells < best_cells) { best_cells = cells; layer = static_cast<int>(k); }
+        if (best_cells < 0 || counts[k] < best_cells) { best_cells = counts[k]; layer = static_cast<int>(k); }
       }
     } else {
       // The alternative: the shortest way on every layer, with the climb.
@@ -1145,16 +1167,19 @@ struct World::Impl {
     // The dispatcher runs once a simulated second: an order waits at most 1 s.
     if (step_count % static_cast<std::uint64_t>(std::max(1.0, std::round(sc.step_hz))) == 0) dispatch();
     move_obstacles();
+    // The look-ahead checks run every 0.25 s, staggered by drone id.
+    const auto check_every = static_cast<std::uint64_t>(std::max(1.0, std::round(0.25 * sc.step_hz)));
+    const bool anything_moves = !moving.empty() || drones.size() > 1;
     for (Drone& d : drones) {
-      if (d.view.phase == Phase::cruise && !d.evading && (!moving.empty() || drones.size() > 1) && threatened(d)) {
+      const bool check = anything_moves && (step_count + static_cast<std::uint64_t>(d.view.id)) % check_every == 0;
+      if (d.view.phase == Phase::cruise && !d.evading && check && threatened(d)) {
         d.body->SetLinearVelocity(b2Vec2(0, 0));
         emit(EventType::replanned, d.view.id, d.view.order, "moving obstacle ahead", d.view.position);
         start_phase(d, Phase::perceive, 0.0);
         d.body->SetEnabled(true);
       } else if (d.view.phase == Phase::cruise) {
         fly(d);
-      } else if (d.view.phase == Phase::perceive && d.body->IsEnabled() && (!moving.empty() || drones.size() > 1) && hover_threatened(d) &&
-                 evade(d)) {
+      } else if (d.view.phase == Phase::perceive && d.body->IsEnabled() && check && hover_threatened(d) && evade(d)) {
         // moved out of the way; it perceives again where it stops
       }
       else if (d.view.phase != Phase::idle && d.view.phase != Phase::charging && d.view.phase != Phase::failed && now + 1e-9 >= d.phase_until)

@@ -1168,7 +1168,7 @@ struct World::Impl {
     if (step_count % static_cast<std::uint64_t>(std::max(1.0, std::round(sc.step_hz))) == 0) dispatch();
     move_obstacles();
     // The look-ahead checks run every 0.25 s, staggered by drone id.
-    const auto check_every = static_cast<std::uint64_t>(std::max(1.0, std::round(0.25 * sc.step_hz)));
+    const auto check_every = static_cast<std::uint64_t>(std::max(1.0, std::round(0.1 * sc.step_hz)));
     const bool anything_moves = !moving.empty() || drones.size() > 1;
     for (Drone& d : drones) {
       const bool check = anything_moves && (step_count + static_cast<std::uint64_t>(d.view.id)) % check_every == 0;

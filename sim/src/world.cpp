@@ -51,6 +51,7 @@ const char* to_string(EventType t) {
     case EventType::failure: return "failure";
     case EventType::obstacle_added: return "obstacle_added";
     case EventType::obstacle_removed: return "obstacle_removed";
+    case EventType::phase_changed: return "phase_changed";
   }
   return "?";
 }
@@ -501,6 +502,8 @@ struct World::Impl {
   }
 
   void start_phase(Drone& d, Phase p, double duration) {
+    if (d.view.phase != p)
+      emit(EventType::phase_changed, d.view.id, d.view.order, std::string(to_string(d.view.phase)) + " -> " + to_string(p), d.view.position);
     d.view.phase = p;
     d.phase_until = now + duration;
     const bool flying = p == Phase::cruise || p == Phase::perceive;

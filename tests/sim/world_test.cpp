@@ -258,3 +258,35 @@ TEST(World, ReplansAreCountedByReason) {
   EXPECT_EQ(static_cast<std::size_t>(total), count(log, "\"replanned\""));
   EXPECT_EQ(m.replans_by_reason.at("to goal"), static_cast<int>(count(log, "\"detail\":\"to goal\"")));
 }
+
+TEST(World, EveryPhaseChangeIsAnEvent) {
+  sim::World w(scenario("world: {width: 200, height: 100, cell: 2}\nmap: {polygons: []}\nbases:\n  - {position: [10, 50]}\n"
+                        "orders:\n  - {id: a, to: [150, 50]}\n"));
+  const std::string log = run(w);
+  for (const char* change : {"idle -> takeoff", "takeoff -> perceive", "perceive -> cruise", "cruise -> descend", "descend -> deliver",
+                             "deliver -> climb", "climb -> perceive", "cruise -> land", "land -> charging"})
+    EXPECT_NE(log.find(change), std::string::npos) << change;
+}
+
+TEST(World, ShortestLayerAlternativeClimbsWhenTheLowLayerIsClosed) {
+  // A wall closing the low layer from edge to edge: once it is in view the
+  // low layer has no way through, and "shortest" climbs over it.
+  const std::string yaml = R"(
+world: {width: 200, height: 100, cell: 2}
+map:
+  polygons:
+    - {box: [96, 0, 104, 100], height: 45}
+bases:
+  - {position: [10, 50]}
+layers: [30, 60]
+layer_choice: shortest
+orders:
+  - {id: a, to: [190, 50]}
+)";
+  sim::World w(scenario(yaml));
+  const std::string log = run(w);
+  const sim::Metrics m = w.metrics();
+  ASSERT_EQ(m.delivered, 1);
+  EXPECT_NE(log.find("30.0 m -> 60.0 m"), std::string::npos);
+  EXPECT_NEAR(m.per_order[0].distance_m, 180.0, 0.5);  // straight over the wall
+}

@@ -94,7 +94,7 @@ constexpr int kMaxWaits = 30;                  // then take the way round
 // taken at hover power, as in their model; climbing adds m g v / eta, eta = 0.7.
 double hover_power_w(double mass_kg) {
   constexpr double rho = 1.204, zeta = 0.0064, rotors = 6;
-  return std::pow(mass_kg, 1.5) * std::sqrt(kGravity * kGravity * kGravity / (2 * rho * zeta * rotors));
+  return mass_kg * std::sqrt(mass_kg) * std::sqrt(kGravity * kGravity * kGravity / (2 * rho * zeta * rotors));
 }
 double climb_power_w(double mass_kg, double rate) { return hover_power_w(mass_kg) + mass_kg * kGravity * rate / 0.7; }
 
@@ -135,6 +135,7 @@ struct Drone {
   std::vector<std::unique_ptr<planner::Planner>> memory;  // what it has perceived, per layer
   bool on_charger = false;
   bool evading = false;  // flying an escape leg: not braked by the in-flight check
+  bool over_base = false;  // airborne near a base this step (set with the spatial hash)
   double energy_at_takeoff = 0;
   double busy_time = 0;
 };
@@ -203,6 +204,13 @@ struct World::Impl {
       if (d.view.phase != Phase::idle && d.view.phase != Phase::charging && d.view.phase != Phase::failed)
         hashed.emplace_back(key_of(d.view.position), d.view.id);
     std::sort(hashed.begin(), hashed.end());
+    // Which airborne drones are over a base: they hold the column there.
+    const double over = 3 * (2 * (sc.drone.radius + sc.clearance) + sc.drone.radius);
+    for (Drone& d : drones) d.over_base = false;
+    for (const BaseDef& b : sc.bases)
+      near(b.position, over, [&](const Drone& d) {
+        if ((d.view.position - b.position).norm() < over) drones[static_cast<std::size_t>(d.view.id)].over_base = true;
+      });
   }
   std::int64_t key_of(const Vec2& p) const {
     const auto cx = static_cast<std::int64_t>(std::floor(p.x() / hash_cell)), cy = static_cast<std::int64_t>(std::floor(p.y() / hash_cell));
@@ -542,9 +550,8 @@ struct World::Impl {
       // A drone climbing or descending holds its column at every altitude, and
       // so does one in the air over a base: it is about to go through them all.
       const Phase ph = o.view.phase;
-      bool vertical = ph == Phase::takeoff || ph == Phase::land || ph == Phase::descend || ph == Phase::deliver || ph == Phase::climb;
-      if (o.body->IsEnabled())
-        for (const BaseDef& b : sc.bases) vertical |= (o.view.position - b.position).norm() < 3 * (2 * (sc.drone.radius + sc.clearance) + sc.drone.radius);
+      const bool vertical = ph == Phase::takeoff || ph == Phase::land || ph == Phase::descend || ph == Phase::deliver || ph == Phase::climb ||
+                            (o.body->IsEnabled() && o.over_base);
       if ((o.body->IsEnabled() && o.view.altitude == altitude) || vertical)
         out.push_back({o.view.position, o.view.velocity, sc.drone.radius, sc.drone.radius, o.view.velocity.norm()});
     });

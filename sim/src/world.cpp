@@ -558,6 +558,21 @@ struct World::Impl {
     return out;
   }
 
+  // The cells of the perception window around c, at the planning precision:
+  // the square around the disc of the perception radius, clipped to the map.
+  struct WindowCells {
+    int k;           // refinement of the map's cells
+    double p;        // cell size, m
+    int x0, y0, x1, y1;
+  };
+  WindowCells window_cells(const Vec2& c) const {
+    const int k = refine;
+    const double p = truth.cell_size() / k, R = sc.perception_radius;
+    return {k, p, std::max(0, static_cast<int>(std::floor((c.x() - R) / p))), std::max(0, static_cast<int>(std::floor((c.y() - R) / p))),
+            std::min(truth.width() * k - 1, static_cast<int>(std::floor((c.x() + R) / p))),
+            std::min(truth.height() * k - 1, static_cast<int>(std::floor((c.y() + R) / p)))};
+  }
+
   // The window a drone perceives at a stop, as a grid in its own frame: cells
   // farther than the perception radius are unknown and so treated as blocked;
   // static obstacles taller than the altitude and moving obstacles where they
@@ -568,13 +583,10 @@ struct World::Impl {
     int blocked = 0;    // perceived obstacle cells (for the layer heuristic)
   };
   Window perceive(const Drone& d, double altitude, bool with_moving = true) const {
-    const int k = refine;
-    const double p = truth.cell_size() / k, R = sc.perception_radius;
-    const int W = truth.width() * k, H = truth.height() * k;
+    const WindowCells wc = window_cells(d.view.position);
+    const int k = wc.k, x0 = wc.x0, y0 = wc.y0, x1 = wc.x1, y1 = wc.y1;
+    const double p = wc.p, R = sc.perception_radius;
     const Vec2 c = d.view.position;
-    const int x0 = std::max(0, static_cast<int>(std::floor((c.x() - R) / p))), y0 = std::max(0, static_cast<int>(std::floor((c.y() - R) / p)));
-    const int x1 = std::min(W - 1, static_cast<int>(std::floor((c.x() + R) / p)));
-    const int y1 = std::min(H - 1, static_cast<int>(std::floor((c.y() + R) / p)));
     Window w{planner::Grid(x1 - x0 + 1, y1 - y0 + 1, p), {x0 * p, y0 * p}, 0};
     // Drones farther than the radius plus how far they fly in the look-ahead cannot matter.
     const double range = R + sc.drone.cruise_speed * (1.5 * R / sc.drone.cruise_speed + 2.0);
@@ -714,12 +726,10 @@ struct World::Impl {
   // Static obstacle cells in the drone's window, per layer, in one pass.
   std::vector<int> obstacle_cells_per_layer(const Drone& d) const {
     std::vector<int> counts(sc.layers.size(), 0);
-    const int k = refine;
-    const double p = truth.cell_size() / k, R = sc.perception_radius;
+    const WindowCells wc = window_cells(d.view.position);
+    const int k = wc.k, x0 = wc.x0, y0 = wc.y0, x1 = wc.x1, y1 = wc.y1;
+    const double p = wc.p, R = sc.perception_radius;
     const Vec2 c = d.view.position;
-    const int x0 = std::max(0, static_cast<int>(std::floor((c.x() - R) / p))), y0 = std::max(0, static_cast<int>(std::floor((c.y() - R) / p)));
-    const int x1 = std::min(truth.width() * k - 1, static_cast<int>(std::floor((c.x() + R) / p)));
-    const int y1 = std::min(truth.height() * k - 1, static_cast<int>(std::floor((c.y() + R) / p)));
     for (int y = y0; y <= y1; ++y)
       for (int x = x0; x <= x1; ++x) {
         if (!truth.blocked(x / k, y / k) || (Vec2((x + 0.5) * p, (y + 0.5) * p) - c).norm() > R) continue;
@@ -759,12 +769,10 @@ struct World::Impl {
     return *m;
   }
   void remember(Drone& d) {
-    const int k = refine;
-    const double p = truth.cell_size() / k, R = sc.perception_radius;
+    const WindowCells wc = window_cells(d.view.position);
+    const int k = wc.k, x0 = wc.x0, y0 = wc.y0, x1 = wc.x1, y1 = wc.y1;
+    const double p = wc.p, R = sc.perception_radius;
     const Vec2 c = d.view.position;
-    const int x0 = std::max(0, static_cast<int>(std::floor((c.x() - R) / p))), y0 = std::max(0, static_cast<int>(std::floor((c.y() - R) / p)));
-    const int x1 = std::min(truth.width() * k - 1, static_cast<int>(std::floor((c.x() + R) / p)));
-    const int y1 = std::min(truth.height() * k - 1, static_cast<int>(std::floor((c.y() + R) / p)));
     for (std::size_t layer = 0; layer < sc.layers.size(); ++layer) {
       planner::Planner& m = memory(d, layer);
       std::vector<planner::CellChange> changes;

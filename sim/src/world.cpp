@@ -803,20 +803,22 @@ struct World::Impl {
     const Vec2 c = d.view.position;
     Vec2 exit = d.goal;
     final_leg = true;
+    double prefix = 0;  // length of the route up to the exit
     for (std::size_t i = 0; i + 1 < route.waypoints.size(); ++i) {
       const Vec2 a = route.waypoints[i], b = route.waypoints[i + 1];
-      if ((b - c).norm() <= rho) continue;
+      if ((b - c).norm() <= rho) { prefix += (b - a).norm(); continue; }
       // First crossing of |a + t (b - a) - c| = rho with t in [0, 1]; a is inside.
       const Vec2 u = b - a, f = a - c;
       const double A = u.squaredNorm(), B = 2 * f.dot(u), C = f.squaredNorm() - rho * rho;
       const double t = A > 0 ? (-B + std::sqrt(std::max(0.0, B * B - 4 * A * C))) / (2 * A) : 0;
       exit = a + std::clamp(t, 0.0, 1.0) * u;
+      prefix += (exit - a).norm();
       final_leg = false;
       break;
     }
     const double alt = sc.layers[layer];
-    auto plan_leg = [&](bool with_movers) -> planner::PlanResult {
-      const Window w = perceive(d, alt, with_movers);
+    auto plan_leg = [&]() -> planner::PlanResult {
+      const Window w = perceive(d, alt, true);
       planner::PlannerDef def;
       def.clearance_m = sc.drone.radius + sc.clearance;
       planner::Planner pl(w.grid, def);
@@ -824,12 +826,12 @@ struct World::Impl {
       for (Vec2& v : r.waypoints) v += w.origin;
       return r;
     };
-    planner::PlanResult leg = plan_leg(true);
+    planner::PlanResult leg = plan_leg();
     if (static_ok) {
-      const bool with = leg.found();
-      const bool movers_near = !movers_for(d, alt, 2 * R + 3 * sc.drone.cruise_speed).empty();
-      planner::PlanResult bare = movers_near ? plan_leg(false) : leg;
-      *static_ok = bare.found() && (!with || leg.length > 1.2 * bare.length + 2 * q);
+      // Without the movers the leg would be the route's own prefix (a part of a
+      // shortest path is shortest, and inside the window the memory is what was
+      // just perceived), so the comparison needs no second plan.
+      *static_ok = !leg.found() || leg.length > 1.2 * prefix + 2 * q;
     }
     if (!leg.found()) {
       why = leg.status == planner::Status::invalid_endpoint ? leg.reason : "movers block the way out of the window";

@@ -565,6 +565,15 @@ struct World::Impl {
     double p;        // cell size, m
     int x0, y0, x1, y1;
   };
+  // The cells of row y whose centres lie within the perception radius of c:
+  // [lo, hi] (empty if lo > hi), within the window's columns.
+  std::pair<int, int> disc_row(const WindowCells& wc, const Vec2& c, int y) const {
+    const double R = sc.perception_radius, dy = (y + 0.5) * wc.p - c.y();
+    if (std::abs(dy) > R) return {1, 0};
+    const double half = std::sqrt(R * R - dy * dy);
+    return {std::max(wc.x0, static_cast<int>(std::ceil((c.x() - half) / wc.p - 0.5))),
+            std::min(wc.x1, static_cast<int>(std::floor((c.x() + half) / wc.p - 0.5)))};
+  }
   WindowCells window_cells(const Vec2& c) const {
     const int k = refine;
     const double p = truth.cell_size() / k, R = sc.perception_radius;
@@ -591,13 +600,16 @@ struct World::Impl {
     // Drones farther than the radius plus how far they fly in the look-ahead cannot matter.
     const double range = R + sc.drone.cruise_speed * (1.5 * R / sc.drone.cruise_speed + 2.0);
     const std::vector<Mover> movers = with_moving ? movers_for(d, altitude, range) : std::vector<Mover>{};
-    for (int y = y0; y <= y1; ++y)
+    for (int y = y0; y <= y1; ++y) {
+      const auto [lo, hi] = disc_row(wc, c, y);
       for (int x = x0; x <= x1; ++x) {
-        const Vec2 centre((x + 0.5) * p, (y + 0.5) * p);
-        if ((centre - c).norm() > R) { w.grid.set(x - x0, y - y0, true, 1e9); continue; }
-        bool b = truth.blocked(x / k, y / k) && truth.obstacle_height(x / k, y / k) > altitude;
-        if (b) { w.grid.set(x - x0, y - y0, true, 1e9); ++w.blocked; }
+        if (x < lo || x > hi) { w.grid.set(x - x0, y - y0, true, 1e9); continue; }  // not perceived
+        if (truth.blocked(x / k, y / k) && truth.obstacle_height(x / k, y / k) > altitude) {
+          w.grid.set(x - x0, y - y0, true, 1e9);
+          ++w.blocked;
+        }
       }
+    }
     // Movers are tracked: where one will be while the drone is near it is
     // predicted from its current velocity, over the window from half to one
     // and a half times the drone's straight-line arrival time there (plus 2 s),
@@ -727,15 +739,14 @@ struct World::Impl {
   std::vector<int> obstacle_cells_per_layer(const Drone& d) const {
     std::vector<int> counts(sc.layers.size(), 0);
     const WindowCells wc = window_cells(d.view.position);
-    const int k = wc.k, x0 = wc.x0, y0 = wc.y0, x1 = wc.x1, y1 = wc.y1;
-    const double p = wc.p, R = sc.perception_radius;
-    const Vec2 c = d.view.position;
-    for (int y = y0; y <= y1; ++y)
-      for (int x = x0; x <= x1; ++x) {
-        if (!truth.blocked(x / k, y / k) || (Vec2((x + 0.5) * p, (y + 0.5) * p) - c).norm() > R) continue;
-        const double h = truth.obstacle_height(x / k, y / k);
+    for (int y = wc.y0; y <= wc.y1; ++y) {
+      const auto [lo, hi] = disc_row(wc, d.view.position, y);
+      for (int x = lo; x <= hi; ++x) {
+        if (!truth.blocked(x / wc.k, y / wc.k)) continue;
+        const double h = truth.obstacle_height(x / wc.k, y / wc.k);
         for (std::size_t l = 0; l < sc.layers.size(); ++l) counts[l] += h > sc.layers[l];
       }
+    }
     return counts;
   }
 
@@ -770,20 +781,22 @@ struct World::Impl {
   }
   void remember(Drone& d) {
     const WindowCells wc = window_cells(d.view.position);
-    const int k = wc.k, x0 = wc.x0, y0 = wc.y0, x1 = wc.x1, y1 = wc.y1;
-    const double p = wc.p, R = sc.perception_radius;
-    const Vec2 c = d.view.position;
-    for (std::size_t layer = 0; layer < sc.layers.size(); ++layer) {
-      planner::Planner& m = memory(d, layer);
-      std::vector<planner::CellChange> changes;
-      for (int y = y0; y <= y1; ++y)
-        for (int x = x0; x <= x1; ++x) {
-          if ((Vec2((x + 0.5) * p, (y + 0.5) * p) - c).norm() > R) continue;
-          const bool b = truth.blocked(x / k, y / k) && truth.obstacle_height(x / k, y / k) > sc.layers[layer];
-          if (m.grid().blocked(x, y) != b) changes.push_back({{x, y}, b, 1e9});
+    const std::size_t layers = sc.layers.size();
+    std::vector<planner::Planner*> mem(layers);
+    std::vector<std::vector<planner::CellChange>> changes(layers);
+    for (std::size_t l = 0; l < layers; ++l) mem[l] = &memory(d, l);
+    for (int y = wc.y0; y <= wc.y1; ++y) {
+      const auto [lo, hi] = disc_row(wc, d.view.position, y);
+      for (int x = lo; x <= hi; ++x) {
+        const bool tb = truth.blocked(x / wc.k, y / wc.k);
+        const double h = tb ? truth.obstacle_height(x / wc.k, y / wc.k) : 0.0;
+        for (std::size_t l = 0; l < layers; ++l) {
+          const bool b = tb && h > sc.layers[l];
+          if (mem[l]->grid().blocked(x, y) != b) changes[l].push_back({{x, y}, b, 1e9});
         }
-      m.update(changes);
+      }
     }
+    for (std::size_t l = 0; l < layers; ++l) mem[l]->update(changes[l]);
   }
 
   // The next leg on `layer`: the path through what the drone has perceived (the

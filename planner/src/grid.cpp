@@ -258,10 +258,26 @@ Grid Grid::inflated(double clearance_m) const {
       double gx = std::max(0, std::abs(dx) - 1), gy = std::max(0, std::abs(dy) - 1);
       if (gx * gx + gy * gy < r * r) offsets.push_back({dx, dy});
     }
+  auto inner = [&](int x, int y) {  // blocked with all eight neighbours blocked (inside the map)
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dx = -1; dx <= 1; ++dx)
+        if (!inside(x + dx, y + dy) || !blocked_[index(x + dx, y + dy)]) return false;
+    return true;
+  };
   for (int y = 0; y < height_; ++y)
     for (int x = 0; x < width_; ++x) {
       if (!blocked_[index(x, y)]) continue;
-      float h = heights_[index(x, y)];
+      const float h = heights_[index(x, y)];
+      // An inner cell adds nothing: each offset o from it is a smaller offset
+      // from the neighbour in o's direction, and the offset set only grows
+      // towards smaller |dx|, |dy|. (Heights: an inner cell's own height still
+      // counts where its neighbours are lower.)
+      if (inner(x, y)) {
+        bool lower_neighbour = false;
+        for (int dy = -1; dy <= 1 && !lower_neighbour; ++dy)
+          for (int dx = -1; dx <= 1; ++dx) lower_neighbour |= heights_[index(x + dx, y + dy)] < h;
+        if (!lower_neighbour) continue;
+      }
       for (const Cell& o : offsets) {
         int nx = x + o.x, ny = y + o.y;
         if (!inside(nx, ny)) continue;

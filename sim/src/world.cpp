@@ -235,6 +235,10 @@ struct World::Impl {
     if (sc.perception_cell > 0) refine = static_cast<int>(std::lround(truth.cell_size() / sc.perception_cell));
     else refine = std::clamp(static_cast<int>(std::ceil(truth.cell_size() / (sc.drone.radius + sc.clearance) - 1e-9)), 1, 4);
     world.SetContactListener(&contacts);
+    // A drone moves at most cruise / step_hz per step (0.24 m at 12 m/s and 50 Hz),
+    // less than its radius, against obstacles at least a cell wide: it cannot
+    // tunnel, so continuous collision would only cost time.
+    world.SetContinuousPhysics(sc.drone.cruise_speed / sc.step_hz >= sc.drone.radius);
     hash_cols = static_cast<int>(std::ceil(truth.width_m() / hash_cell)) + 1;
     build_statics();
     for (const MovingObstacleDef& m : sc.moving) add_moving(m);
@@ -541,8 +545,10 @@ struct World::Impl {
     double hx, hy;   // half extents, m
     double speed;    // m/s, for the growing margin
   };
-  std::vector<Mover> movers_for(const Drone& self, double altitude, double range) const {
-    std::vector<Mover> out;
+  // The result is a buffer reused by the next call: copy it to keep it across one.
+  const std::vector<Mover>& movers_for(const Drone& self, double altitude, double range) const {
+    thread_local std::vector<Mover> out;  // reused: called several times a step per drone
+    out.clear();
     for (const Moving& m : moving)
       if (m.def.height > altitude) out.push_back({m.pos, m.vel, m.def.width / 2, m.def.depth / 2, m.def.speed});
     near(self.view.position, range, [&](const Drone& o) {
@@ -599,7 +605,8 @@ struct World::Impl {
     Window w{planner::Grid(x1 - x0 + 1, y1 - y0 + 1, p), {x0 * p, y0 * p}, 0};
     // Drones farther than the radius plus how far they fly in the look-ahead cannot matter.
     const double range = R + sc.drone.cruise_speed * (1.5 * R / sc.drone.cruise_speed + 2.0);
-    const std::vector<Mover> movers = with_moving ? movers_for(d, altitude, range) : std::vector<Mover>{};
+    static const std::vector<Mover> none;
+    const std::vector<Mover>& movers = with_moving ? movers_for(d, altitude, range) : none;
     for (int y = y0; y <= y1; ++y) {
       const auto [lo, hi] = disc_row(wc, c, y);
       for (int x = x0; x <= x1; ++x) {
@@ -915,7 +922,7 @@ struct World::Impl {
   // clearance and by how far it moves in 2 s, meets the next 3 s of the path,
   // brake and replan at once.
   bool threatened(const Drone& d) const {
-    const std::vector<Mover> movers = movers_for(d, d.view.altitude, 2 * 3.0 * sc.drone.cruise_speed + 10);
+    const std::vector<Mover>& movers = movers_for(d, d.view.altitude, 2 * 3.0 * sc.drone.cruise_speed + 10);
     if (movers.empty()) return false;
     // Points of the path over the next 3 s, at 0.25 s intervals, at cruise speed.
     const double v = sc.drone.cruise_speed, step_t = 0.25;
@@ -953,7 +960,7 @@ struct World::Impl {
     return false;
   }
   bool evade(Drone& d) {
-    const std::vector<Mover> ms = movers_for(d, d.view.altitude, 6 * sc.drone.cruise_speed);
+    const std::vector<Mover> ms = movers_for(d, d.view.altitude, 6 * sc.drone.cruise_speed);  // a copy: perceive() refills the buffer
     const Window w = perceive(d, d.view.altitude, false);
     const planner::Grid free_space = w.grid.inflated(sc.drone.radius + sc.clearance);
     const double r = sc.drone.radius + sc.clearance, a = sc.drone.acceleration, vmax = sc.drone.cruise_speed;
@@ -1218,7 +1225,9 @@ struct World::Impl {
       else if (d.view.phase != Phase::idle && d.view.phase != Phase::charging && d.view.phase != Phase::failed && now + 1e-9 >= d.phase_until)
         timed_phase_done(d);
     }
-    world.Step(static_cast<float>(dt), 8, 3);
+    // Flight is velocity-controlled and contacts are events to count, not to
+    // resolve precisely: few solver iterations suffice.
+    world.Step(static_cast<float>(dt), 4, 2);
     now = static_cast<double>(++step_count) * dt;
     for (auto [a, b] : contacts.begun) {
       ++collisions;

@@ -196,14 +196,25 @@ struct World::Impl {
   // Airborne drones by cell of a uniform grid, rebuilt every step, for the
   // queries that would otherwise look at every pair.
   double hash_cell = 50;
-  int hash_cols = 1;
-  std::vector<std::pair<std::int64_t, int>> hashed;  // (cell key, drone), sorted
+  int hash_cols = 1, hash_rows = 1;
+  std::vector<int> hash_start;  // per cell: first index into hash_ids (counting sort)
+  std::vector<int> hash_ids;    // active drones, grouped by cell
+  std::vector<int> hash_cell_of;
   void rebuild_hash() {
-    hashed.clear();
+    const std::size_t cells = static_cast<std::size_t>(hash_cols) * static_cast<std::size_t>(hash_rows);
+    hash_start.assign(cells + 1, 0);
+    hash_cell_of.assign(drones.size(), -1);
     for (const Drone& d : drones)
-      if (d.view.phase != Phase::idle && d.view.phase != Phase::charging && d.view.phase != Phase::failed)
-        hashed.emplace_back(key_of(d.view.position), d.view.id);
-    std::sort(hashed.begin(), hashed.end());
+      if (d.view.phase != Phase::idle && d.view.phase != Phase::charging && d.view.phase != Phase::failed) {
+        const int k = cell_of(d.view.position);
+        hash_cell_of[static_cast<std::size_t>(d.view.id)] = k;
+        ++hash_start[static_cast<std::size_t>(k) + 1];
+      }
+    for (std::size_t i = 0; i < cells; ++i) hash_start[i + 1] += hash_start[i];
+    hash_ids.assign(static_cast<std::size_t>(hash_start[cells]), 0);
+    std::vector<int> fill(hash_start.begin(), hash_start.end() - 1);
+    for (std::size_t id = 0; id < drones.size(); ++id)
+      if (hash_cell_of[id] >= 0) hash_ids[static_cast<std::size_t>(fill[static_cast<std::size_t>(hash_cell_of[id])]++)] = static_cast<int>(id);
     // Which airborne drones are over a base: they hold the column there.
     const double over = 3 * (2 * (sc.drone.radius + sc.clearance) + sc.drone.radius);
     for (Drone& d : drones) d.over_base = false;
@@ -212,20 +223,20 @@ struct World::Impl {
         if ((d.view.position - b.position).norm() < over) drones[static_cast<std::size_t>(d.view.id)].over_base = true;
       });
   }
-  std::int64_t key_of(const Vec2& p) const {
-    const auto cx = static_cast<std::int64_t>(std::floor(p.x() / hash_cell)), cy = static_cast<std::int64_t>(std::floor(p.y() / hash_cell));
+  int cell_of(const Vec2& p) const {
+    const int cx = std::clamp(static_cast<int>(std::floor(p.x() / hash_cell)), 0, hash_cols - 1);
+    const int cy = std::clamp(static_cast<int>(std::floor(p.y() / hash_cell)), 0, hash_rows - 1);
     return cy * hash_cols + cx;
   }
   // Calls f(drone) for the active drones that may lie within r of p.
   template <class F>
   void near(const Vec2& p, double r, F&& f) const {
-    const auto x0 = static_cast<std::int64_t>(std::floor((p.x() - r) / hash_cell)), x1 = static_cast<std::int64_t>(std::floor((p.x() + r) / hash_cell));
-    const auto y0 = static_cast<std::int64_t>(std::floor((p.y() - r) / hash_cell)), y1 = static_cast<std::int64_t>(std::floor((p.y() + r) / hash_cell));
-    for (auto cy = y0; cy <= y1; ++cy)
-      for (auto cx = std::max<std::int64_t>(x0, 0); cx <= std::min<std::int64_t>(x1, hash_cols - 1); ++cx) {
-        const std::int64_t k = cy * hash_cols + cx;
-        auto it = std::lower_bound(hashed.begin(), hashed.end(), std::make_pair(k, -1));
-        for (; it != hashed.end() && it->first == k; ++it) f(drones[static_cast<std::size_t>(it->second)]);
+    const int x0 = std::max(0, static_cast<int>(std::floor((p.x() - r) / hash_cell))), x1 = std::min(hash_cols - 1, static_cast<int>(std::floor((p.x() + r) / hash_cell)));
+    const int y0 = std::max(0, static_cast<int>(std::floor((p.y() - r) / hash_cell))), y1 = std::min(hash_rows - 1, static_cast<int>(std::floor((p.y() + r) / hash_cell)));
+    for (int cy = y0; cy <= y1; ++cy)
+      for (int cx = x0; cx <= x1; ++cx) {
+        const std::size_t k = static_cast<std::size_t>(cy * hash_cols + cx);
+        for (int i = hash_start[k]; i < hash_start[k + 1]; ++i) f(drones[static_cast<std::size_t>(hash_ids[static_cast<std::size_t>(i)])]);
       }
   }
 
@@ -240,6 +251,7 @@ struct World::Impl {
     // tunnel, so continuous collision would only cost time.
     world.SetContinuousPhysics(sc.drone.cruise_speed / sc.step_hz >= sc.drone.radius);
     hash_cols = static_cast<int>(std::ceil(truth.width_m() / hash_cell)) + 1;
+    hash_rows = static_cast<int>(std::ceil(truth.height_m() / hash_cell)) + 1;
     build_statics();
     for (const MovingObstacleDef& m : sc.moving) add_moving(m);
     int id = 0;
@@ -742,21 +754,6 @@ struct World::Impl {
     return to_world(best_path);
   }
 
-  // Static obstacle cells in the drone's window, per layer, in one pass.
-  std::vector<int> obstacle_cells_per_layer(const Drone& d) const {
-    std::vector<int> counts(sc.layers.size(), 0);
-    const WindowCells wc = window_cells(d.view.position);
-    for (int y = wc.y0; y <= wc.y1; ++y) {
-      const auto [lo, hi] = disc_row(wc, d.view.position, y);
-      for (int x = lo; x <= hi; ++x) {
-        if (!truth.blocked(x / wc.k, y / wc.k)) continue;
-        const double h = truth.obstacle_height(x / wc.k, y / wc.k);
-        for (std::size_t l = 0; l < sc.layers.size(); ++l) counts[l] += h > sc.layers[l];
-      }
-    }
-    return counts;
-  }
-
   // The drone's position keeps its clearance from the static obstacles of a layer.
   bool can_start(const Drone& d, double altitude) const {
     const double r = sc.drone.radius + sc.clearance, c = truth.cell_size();
@@ -786,12 +783,15 @@ struct World::Impl {
     }
     return *m;
   }
-  void remember(Drone& d) {
+  // Updates the drone's memory from its window, and returns the number of
+  // static obstacle cells it sees on each layer (for the paper's heuristic).
+  std::vector<int> remember(Drone& d) {
     const WindowCells wc = window_cells(d.view.position);
     const std::size_t layers = sc.layers.size();
-    std::vector<planner::Planner*> mem(layers);
+    std::vector<const planner::Grid*> mem(layers);
     std::vector<std::vector<planner::CellChange>> changes(layers);
-    for (std::size_t l = 0; l < layers; ++l) mem[l] = &memory(d, l);
+    std::vector<int> counts(layers, 0);
+    for (std::size_t l = 0; l < layers; ++l) mem[l] = &memory(d, l).grid();
     for (int y = wc.y0; y <= wc.y1; ++y) {
       const auto [lo, hi] = disc_row(wc, d.view.position, y);
       for (int x = lo; x <= hi; ++x) {
@@ -799,11 +799,13 @@ struct World::Impl {
         const double h = tb ? truth.obstacle_height(x / wc.k, y / wc.k) : 0.0;
         for (std::size_t l = 0; l < layers; ++l) {
           const bool b = tb && h > sc.layers[l];
-          if (mem[l]->grid().blocked(x, y) != b) changes[l].push_back({{x, y}, b, 1e9});
+          counts[l] += b;
+          if (mem[l]->blocked(x, y) != b) changes[l].push_back({{x, y}, b, 1e9});
         }
       }
     }
-    for (std::size_t l = 0; l < layers; ++l) mem[l]->update(changes[l]);
+    for (std::size_t l = 0; l < layers; ++l) memory(d, l).update(changes[l]);
+    return counts;
   }
 
   // The next leg on `layer`: the path through what the drone has perceived (the
@@ -864,12 +866,11 @@ struct World::Impl {
   // At a stop (or after takeoff): remember what it sees, choose the layer,
   // plan the next leg.
   void perceive_and_plan(Drone& d) {
-    remember(d);
+    const std::vector<int> counts = remember(d);
     int layer = d.layer;
     if (sc.layer_by_fewest_cells) {
       // The paper's heuristic: the altitude whose window has the fewest obstacle cells.
       int best_cells = -1;
-      const std::vector<int> counts = obstacle_cells_per_layer(d);
       for (std::size_t k = 0; k < sc.layers.size(); ++k) {
         if (!can_start(d, sc.layers[k])) continue;  // it cannot change to a layer it would be stuck on
         if (best_cells < 0 || counts[k] < best_cells) { best_cells = counts[k]; layer = static_cast<int>(k); }

@@ -13,6 +13,10 @@ nlohmann::json make_report(const sim::World& world, double wall_s, const std::ve
                 {"replans", o.replans}, {"greedy_ratio", o.greedy_ratio}, {"on_time", o.on_time}});
     orders.push_back(j);
   }
+  nlohmann::json journeys = nlohmann::json::array();
+  for (const sim::JourneyMetrics& j : m.journeys)
+    journeys.push_back({{"drone", j.drone}, {"order", j.order}, {"outbound", j.outbound}, {"stops", j.stops}, {"replans", j.replans},
+                        {"flown_m", j.flown_m}, {"optimum_m", j.optimum_m}, {"greedy_ratio", j.greedy_ratio}});
   return {
       {"scenario", world.scenario().name},
       {"sim_time_s", m.sim_time},
@@ -35,6 +39,7 @@ nlohmann::json make_report(const sim::World& world, double wall_s, const std::ve
       {"planner", {{"calls", m.planner_calls}, {"us_p50", m.planner_us_p50}, {"us_p99", m.planner_us_p99}}},
       {"expect_failed", failed},
       {"per_order", orders},
+      {"journeys", journeys},
   };
 }
 

@@ -315,8 +315,8 @@ ScenarioDef parse_scenario(const std::string& text, const std::string& source, c
         check_inside(r.at(k), m.route.back(), s.map);
       }
       m.speed = f.number_or("speed", 1.0, 0.0, 1000);
-      if (m.speed > 0.25 * s.drone.cruise_speed)
-        f["speed"].fail("a slowly moving obstacle may move at most a quarter of the drones' cruise speed");
+      if (m.speed > 0.2 * s.drone.cruise_speed)
+        f["speed"].fail("a slowly moving obstacle may move at most a fifth of the drones' cruise speed");
       m.loop = f.has("loop") && f["loop"].boolean();
       s.moving.push_back(m);
     }

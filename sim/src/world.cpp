@@ -136,6 +136,7 @@ struct Drone {
   bool on_charger = false;
   bool evading = false;  // flying an escape leg: not braked by the in-flight check
   bool over_base = false;  // airborne near a base this step (set with the spatial hash)
+  Vec2 return_from{0, 0};  // where the way home began
   double energy_at_takeoff = 0;
   double busy_time = 0;
 };
@@ -266,6 +267,7 @@ struct World::Impl {
   }
 
   std::map<std::string, int> replans_by_reason;
+  std::vector<JourneyMetrics> journeys;
   void emit(EventType t, int drone, const std::string& order, const std::string& detail, Vec2 where) {
     if (t == EventType::replanned) ++replans_by_reason[detail];
     events.push_back({now, t, drone, order, detail, where});
@@ -362,6 +364,15 @@ struct World::Impl {
     drones.push_back(std::move(d));
   }
 
+  // The body's mass is the drone's and its payload's.
+  void set_mass(Drone& d) {
+    b2MassData md;
+    d.body->GetMassData(&md);
+    md.I *= static_cast<float>(mass(d)) / std::max(md.mass, 1e-6f);
+    md.mass = static_cast<float>(mass(d));
+    d.body->SetMassData(&md);
+  }
+
   void set_layer(Drone& d, int layer) {
     d.layer = layer;
     d.view.altitude = sc.layers[static_cast<std::size_t>(layer)];
@@ -412,15 +423,26 @@ struct World::Impl {
 
   double mass(const Drone& d) const { return sc.drone.empty_mass + d.view.payload; }
 
-  // Energy in Wh for a round trip of `distance_m` each way with `payload` out.
+  // Energy (Wh) to fly `distance` m at total mass `m` kg, stops included: one
+  // about every 0.8 perception radii, each costing the perception time and
+  // the time lost braking to a hover and accelerating again (v / a).
+  double flight_wh(double distance, double m) const {
+    const double v = sc.drone.cruise_speed;
+    const double stops = distance / (0.8 * sc.perception_radius);
+    return hover_power_w(m) * (distance / v + stops * (sc.perception_time + v / sc.drone.acceleration)) / 3600;
+  }
+
+  // Energy in Wh for a round trip of `distance_m` each way (straight line) with
+  // `payload` out: the way lengthened by 1.4 for obstacles, stops, climbs and
+  // descents, plus 10 % and 5 % of capacity for what the estimate misses.
   double round_trip_wh(double distance_m, double payload) const {
-    const double detour = 1.4;  // grid obstacles lengthen the straight line
-    const double alt = sc.layers.back();
-    const double t_out = detour * distance_m / sc.drone.cruise_speed, t_climb = alt / sc.drone.climb_rate;
+    const double detour = 1.4, alt = sc.layers.back();
     const double loaded = sc.drone.empty_mass + payload, empty = sc.drone.empty_mass;
-    const double wh = (hover_power_w(loaded) * t_out + hover_power_w(empty) * t_out + climb_power_w(loaded, sc.drone.climb_rate) * t_climb * 2 +
-                       climb_power_w(empty, sc.drone.climb_rate) * t_climb) / 3600.0;
-    return wh * 1.1 + 0.05 * sc.drone.battery_wh;  // margin for stops and perception
+    const double t_climb = alt / sc.drone.climb_rate, t_descent = alt / sc.drone.descent_rate;
+    const double wh = flight_wh(detour * distance_m, loaded) + flight_wh(detour * distance_m, empty) +
+                      (climb_power_w(loaded, sc.drone.climb_rate) * t_climb + climb_power_w(empty, sc.drone.climb_rate) * t_climb +
+                       hover_power_w(loaded) * (t_descent + 2.0) + hover_power_w(empty) * t_descent) / 3600.0;
+    return wh * 1.1 + 0.05 * sc.drone.battery_wh;
   }
 
   // Checks an order as the dispatcher will; returns the reason for rejection.
@@ -510,6 +532,7 @@ struct World::Impl {
       d.order = static_cast<int>(oi);
       d.view.order = o.def.id;
       d.view.payload = o.def.payload;
+      set_mass(d);
       d.outbound = true;
       d.goal = o.def.destination;
       d.stops.clear();
@@ -754,6 +777,41 @@ struct World::Impl {
     return to_world(best_path);
   }
 
+  // Whether the battery no longer covers the rest of the mission: the routes to
+  // the goal and from it home as far as perceived (unseen taken as free), with
+  // their stops, the descent, drop and climb there, plus the reserve.
+  bool must_turn_back(Drone& d) {
+    const Vec2 home = sc.bases[static_cast<std::size_t>(d.view.base)].position;
+    planner::Planner& mem = memory(d, static_cast<std::size_t>(d.layer));
+    const planner::PlanResult out = timed_plan(mem, d.view.position, d.goal), back = timed_plan(mem, d.goal, home);
+    const double out_m = out.found() ? out.length : (d.goal - d.view.position).norm();
+    const double back_m = back.found() ? back.length : 1.4 * (home - d.goal).norm();
+    const double alt = d.view.altitude;
+    const double need = flight_wh(out_m, mass(d)) + flight_wh(back_m, sc.drone.empty_mass) +
+                        (hover_power_w(mass(d)) * (alt / sc.drone.descent_rate + 2.0) +
+                         climb_power_w(sc.drone.empty_mass, sc.drone.climb_rate) * alt / sc.drone.climb_rate +
+                         hover_power_w(sc.drone.empty_mass) * alt / sc.drone.descent_rate) / 3600;
+    return d.view.battery_wh < need + sc.drone.reserve * sc.drone.battery_wh;
+  }
+
+  // Gives up the order (rejected with the reason) and heads home from here.
+  void turn_back(Drone& d, const std::string& why) {
+    if (d.order >= 0) {
+      Order& o = orders[static_cast<std::size_t>(d.order)];
+      o.state = OrderState::rejected;
+      o.m.rejected = true;
+      o.m.reason = "aborted: " + why;
+      emit(EventType::order_rejected, d.view.id, o.def.id, o.m.reason, d.view.position);
+    }
+    d.outbound = false;
+    d.return_from = d.view.position;
+    d.goal = sc.bases[static_cast<std::size_t>(d.view.base)].position;
+    d.stops.clear();
+    d.flown = 0;
+    d.replans = 0;
+    d.waits = 0;
+  }
+
   // The drone's position keeps its clearance from the static obstacles of a layer.
   bool can_start(const Drone& d, double altitude) const {
     const double r = sc.drone.radius + sc.clearance, c = truth.cell_size();
@@ -866,6 +924,7 @@ struct World::Impl {
   // At a stop (or after takeoff): remember what it sees, choose the layer,
   // plan the next leg.
   void perceive_and_plan(Drone& d) {
+    if (d.outbound && must_turn_back(d)) turn_back(d, "battery low: returning to base");
     const std::vector<int> counts = remember(d);
     int layer = d.layer;
     if (sc.layer_by_fewest_cells) {
@@ -889,6 +948,11 @@ struct World::Impl {
     bool final_leg = false, static_ok = false;
     std::string why;
     auto legs = leg_toward_goal(d, static_cast<std::size_t>(layer), final_leg, why, &static_ok, nullptr);
+    if (!legs && d.outbound && why.rfind("no path to the goal", 0) == 0) {
+      // The destination turned out unreachable: give it up and go home.
+      turn_back(d, "destination unreachable as perceived");
+      legs = leg_toward_goal(d, static_cast<std::size_t>(layer), final_leg, why, &static_ok, nullptr);
+    }
     if (static_ok && d.waits < kMaxWaits) {
       // Blocked, or sent far round, only by where movers may be: hover and
       // look again rather than wander off.
@@ -1042,6 +1106,20 @@ struct World::Impl {
     else start_phase(d, Phase::land, d.view.altitude / sc.drone.descent_rate);
   }
 
+  // Records a completed journey with its ratio to the optimum with full
+  // knowledge of the static world (the best layer's shortest path).
+  JourneyMetrics record_journey(const Drone& d, const Vec2& from, const Vec2& to) {
+    double best = std::numeric_limits<double>::infinity();
+    for (std::size_t k = 0; k < sc.layers.size(); ++k) {
+      const planner::PlanResult opt = global_planner(static_cast<int>(k)).plan(from, to);
+      if (opt.found()) best = std::min(best, opt.length);
+    }
+    JourneyMetrics j{d.view.id, d.view.order, d.outbound, static_cast<int>(d.stops.size()), d.replans, d.flown, 0, 1.0};
+    if (std::isfinite(best) && best > 0) { j.optimum_m = best; j.greedy_ratio = d.flown / best; }
+    journeys.push_back(j);
+    return j;
+  }
+
   void finish_order(Drone& d) {
     Order& o = orders[static_cast<std::size_t>(d.order)];
     o.state = OrderState::delivered;
@@ -1051,13 +1129,7 @@ struct World::Impl {
     o.m.stops = static_cast<int>(d.stops.size());
     o.m.replans = d.replans;
     o.m.on_time = !o.def.deadline || now <= *o.def.deadline;
-    // The optimum with full knowledge of the static world: the best layer's shortest path.
-    double best = std::numeric_limits<double>::infinity();
-    for (std::size_t k = 0; k < sc.layers.size(); ++k) {
-      const planner::PlanResult opt = global_planner(static_cast<int>(k)).plan(sc.bases[static_cast<std::size_t>(d.view.base)].position, o.def.destination);
-      if (opt.found()) best = std::min(best, opt.length);
-    }
-    o.m.greedy_ratio = std::isfinite(best) && best > 0 ? d.flown / best : 1.0;
+    o.m.greedy_ratio = record_journey(d, sc.bases[static_cast<std::size_t>(d.view.base)].position, o.def.destination).greedy_ratio;
     emit(EventType::delivered, d.view.id, o.def.id, o.m.on_time ? "on time" : "late", d.view.position);
   }
 
@@ -1073,16 +1145,21 @@ struct World::Impl {
       case Phase::deliver:
         finish_order(d);
         d.view.payload = 0;
+        set_mass(d);
         start_phase(d, Phase::climb, d.view.altitude / sc.drone.climb_rate);
         break;
       case Phase::climb:
         d.outbound = false;
+        d.return_from = d.view.position;
         d.goal = sc.bases[static_cast<std::size_t>(d.view.base)].position;
         d.stops.clear();
+        d.flown = 0;
+        d.replans = 0;
         start_phase(d, Phase::perceive, sc.perception_time);
         break;
       case Phase::land: {
         emit(EventType::returned, d.view.id, d.view.order, "", d.view.position);
+        record_journey(d, d.return_from, d.view.position);
         if (d.order >= 0) orders[static_cast<std::size_t>(d.order)].m.energy_wh = d.energy_at_takeoff - d.view.battery_wh;
         d.order = -1;
         d.view.order.clear();
@@ -1248,6 +1325,7 @@ struct World::Impl {
         d.view.velocity = {0, 0};
       }
       d.view.next_waypoint = d.view.phase == Phase::cruise ? d.legs[d.leg] : d.view.position;
+      d.view.returning = d.order >= 0 && !d.outbound;
       drain(d);
     }
     assign_chargers();
@@ -1350,6 +1428,7 @@ Metrics World::metrics() const {
   for (const Drone& d : w.drones) busy += d.busy_time;
   m.utilisation = w.now > 0 && !w.drones.empty() ? busy / (w.now * static_cast<double>(w.drones.size())) : 0.0;
   m.replans_by_reason = w.replans_by_reason;
+  m.journeys = w.journeys;
   m.planner_calls = w.planner_us.size();
   m.planner_us_p50 = percentile(w.planner_us, 0.5);
   m.planner_us_p99 = percentile(w.planner_us, 0.99);

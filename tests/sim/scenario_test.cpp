@@ -61,7 +61,7 @@ TEST(Scenario, RejectsInconsistentContent) {
   EXPECT_NE(error_of(head + "bases:\n  - {position: [50, 3]}\n").find("is outside the map"), std::string::npos);
   EXPECT_NE(error_of(head + "bases:\n  - {position: [1, 1]}\norders:\n  - {id: a, to: [3, 3]}\n  - {id: a, to: [4, 3]}\n").find("duplicate order id 'a'"),
             std::string::npos);
-  EXPECT_NE(error_of(head + "bases:\n  - {position: [1, 1]}\nmoving_obstacles:\n  - {route: [[1, 1], [9, 1]], speed: 9}\n").find("at most a quarter"),
+  EXPECT_NE(error_of(head + "bases:\n  - {position: [1, 1]}\nmoving_obstacles:\n  - {route: [[1, 1], [9, 1]], speed: 9}\n").find("at most a fifth"),
             std::string::npos);
   EXPECT_NE(error_of(head + "bases: []\n").find("needs at least one base"), std::string::npos);
   EXPECT_NE(error_of("bases: [\n").find("t.yaml:"), std::string::npos);

@@ -50,6 +50,7 @@ struct DroneView {
   double battery_wh = 0;
   double payload = 0;      ///< kg
   std::string order;       ///< order being served, or empty
+  bool returning = false;  ///< on the way back to its base
   Vec2 next_waypoint{0, 0};
 };
 
@@ -76,6 +77,18 @@ struct OrderMetrics {
   bool on_time = true;
 };
 
+/// One journey: base to destination (outbound) or back.
+struct JourneyMetrics {
+  int drone = 0;
+  std::string order;
+  bool outbound = true;
+  int stops = 0;
+  int replans = 0;
+  double flown_m = 0;
+  double optimum_m = 0;     ///< shortest path with full knowledge of the static world, best layer
+  double greedy_ratio = 0;  ///< flown / optimum
+};
+
 struct Metrics {
   double sim_time = 0;
   std::uint64_t steps = 0;
@@ -89,6 +102,7 @@ struct Metrics {
   std::uint64_t planner_calls = 0;
   double planner_us_p50 = 0, planner_us_p99 = 0;  ///< wall-clock; not part of the event log
   std::vector<OrderMetrics> per_order;
+  std::vector<JourneyMetrics> journeys;  ///< every completed journey, in completion order
 };
 
 /// Outcome of submitting an order.

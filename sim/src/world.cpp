@@ -782,6 +782,10 @@ struct World::Impl {
   // their stops, the descent, drop and climb there, plus the reserve.
   bool must_turn_back(Drone& d) {
     const Vec2 home = sc.bases[static_cast<std::size_t>(d.view.base)].position;
+    // Plenty left even for three times the straight ways: no need to plan.
+    const double generous = flight_wh(3 * (d.goal - d.view.position).norm(), mass(d)) + flight_wh(3 * (home - d.goal).norm(), sc.drone.empty_mass) +
+                            (climb_power_w(mass(d), sc.drone.climb_rate) * 2 * sc.layers.back() / sc.drone.climb_rate) / 3600;
+    if (d.view.battery_wh >= generous + sc.drone.reserve * sc.drone.battery_wh) return false;
     planner::Planner& mem = memory(d, static_cast<std::size_t>(d.layer));
     const planner::PlanResult out = timed_plan(mem, d.view.position, d.goal), back = timed_plan(mem, d.goal, home);
     const double out_m = out.found() ? out.length : (d.goal - d.view.position).norm();

@@ -561,13 +561,7 @@ struct World::Impl {
   void fail(Drone& d, const std::string& why) {
     emit(EventType::failure, d.view.id, d.view.order, why, d.view.position);
     ++failures;
-    if (d.order >= 0 && orders[static_cast<std::size_t>(d.order)].state == OrderState::assigned) {
-      Order& o = orders[static_cast<std::size_t>(d.order)];
-      o.state = OrderState::rejected;
-      o.m.rejected = true;
-      o.m.reason = "drone failed: " + why;
-      emit(EventType::order_rejected, d.view.id, o.def.id, o.m.reason, d.view.position);
-    }
+    reject_assigned(d, "drone failed: " + why);
     d.order = -1;
     start_phase(d, Phase::failed, 0);
     d.body->SetEnabled(false);
@@ -800,13 +794,20 @@ struct World::Impl {
 
   // Gives up the order (rejected with the reason) and heads home from here.
   void turn_back(Drone& d, const std::string& why) {
-    if (d.order >= 0) {
-      Order& o = orders[static_cast<std::size_t>(d.order)];
-      o.state = OrderState::rejected;
-      o.m.rejected = true;
-      o.m.reason = "aborted: " + why;
-      emit(EventType::order_rejected, d.view.id, o.def.id, o.m.reason, d.view.position);
-    }
+    reject_assigned(d, "aborted: " + why);
+    head_home(d);
+  }
+  // The drone's order, if it still has one assigned, is rejected with `reason`.
+  void reject_assigned(Drone& d, const std::string& reason) {
+    if (d.order < 0 || orders[static_cast<std::size_t>(d.order)].state != OrderState::assigned) return;
+    Order& o = orders[static_cast<std::size_t>(d.order)];
+    o.state = OrderState::rejected;
+    o.m.rejected = true;
+    o.m.reason = reason;
+    emit(EventType::order_rejected, d.view.id, o.def.id, reason, d.view.position);
+  }
+  // A new journey home from where the drone is.
+  void head_home(Drone& d) {
     d.outbound = false;
     d.return_from = d.view.position;
     d.goal = sc.bases[static_cast<std::size_t>(d.view.base)].position;
@@ -1153,12 +1154,7 @@ struct World::Impl {
         start_phase(d, Phase::climb, d.view.altitude / sc.drone.climb_rate);
         break;
       case Phase::climb:
-        d.outbound = false;
-        d.return_from = d.view.position;
-        d.goal = sc.bases[static_cast<std::size_t>(d.view.base)].position;
-        d.stops.clear();
-        d.flown = 0;
-        d.replans = 0;
+        head_home(d);
         start_phase(d, Phase::perceive, sc.perception_time);
         break;
       case Phase::land: {

@@ -30,11 +30,14 @@ endif()
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(nlohmann_json REQUIRED)
 find_package(CLI11 REQUIRED)
+find_package(CycloneDDS 0.10 REQUIRED)  # the C API; idlc_generate comes with it
 
 # Dependency direction (DEVELOPERS.md): planner <- sim <- server; idl <- server, clients.
 add_subdirectory(planner)
 add_subdirectory(sim)
+add_subdirectory(idl)
 add_subdirectory(server)
+add_subdirectory(clients)
 add_subdirectory(apps)
 
 if(AUTODRONE_BUILD_TESTS)

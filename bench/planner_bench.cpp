@@ -67,21 +67,25 @@ struct Timing {
   bool found = false;
 };
 
-Timing time_corner_to_corner(const ap::Grid& grid, ap::Method m, int repeats) {
+// Medians over `grids` (one seeded map each) and `repeats` runs per map.
+Timing time_corner_to_corner(const std::vector<ap::Grid>& grids, ap::Method m, int repeats) {
   std::vector<double> build, query, total;
   Timing t;
-  for (int r = 0; r < repeats; ++r) {
-    const double t0 = now_us();
-    ap::Planner planner(grid, {m});
-    const double t1 = now_us();
-    const ap::PlanResult res = planner.plan({0, 0}, {grid.width_m(), grid.height_m()});
-    const double t2 = now_us();
-    build.push_back(t1 - t0);
-    query.push_back(t2 - t1);
-    total.push_back(t2 - t0);
-    t.found = res.found();
-    t.length = res.length;
-  }
+  for (const ap::Grid& grid : grids)
+    for (int r = 0; r < repeats; ++r) {
+      const double t0 = now_us();
+      ap::Planner planner(grid, {m});
+      const double t1 = now_us();
+      const ap::PlanResult res = planner.plan({0, 0}, {grid.width_m(), grid.height_m()});
+      const double t2 = now_us();
+      build.push_back(t1 - t0);
+      query.push_back(t2 - t1);
+      total.push_back(t2 - t0);
+      if (&grid == &grids.front()) {
+        t.found = res.found();
+        t.length = res.length;
+      }
+    }
   t.build_us = median(build);
   t.query_us = median(query);
   t.total_us = median(total);
@@ -160,10 +164,13 @@ int main(int argc, char** argv) {
   std::string out_dir = "build/bench";
   int repeats = 5;
   bool quick = false;
+  int fig2_maps = 50;
+  app.add_option("--maps", fig2_maps, "seeded maps per point of Fig. 2 (fast method: medians over all)")->check(CLI::PositiveNumber);
   app.add_option("--out", out_dir, "directory for CSV and SVG");
   app.add_option("--repeats", repeats, "repeats per point (median)")->check(CLI::PositiveNumber);
   app.add_flag("--quick", quick, "smaller runs (for a smoke test)");
   CLI11_PARSE(app, argc, argv);
+  if (quick) fig2_maps = std::min(fig2_maps, 3);
   fs::create_directories(out_dir);
   std::setvbuf(stdout, nullptr, _IOLBF, 0);
 
@@ -179,9 +186,16 @@ int main(int argc, char** argv) {
   for (auto& p : paper_c) panel_c[2].points.push_back({p[0], p[1] * 1000});
 
   auto experiment = [&](const char* name, int g, int obstacles, std::vector<Series>& series, double x) {
-    const ap::Grid grid = random_obstacles(g, obstacles, 1000 + static_cast<std::uint64_t>(g) * 7 + static_cast<std::uint64_t>(obstacles));
-    const Timing paper = time_corner_to_corner(grid, ap::Method::paper, repeats);
-    const Timing fast = time_corner_to_corner(grid, ap::Method::fast, repeats * 20);
+    // The paper method on the first map; the fast method's medians over
+    // `maps` seeded maps (one map can be a lucky or an unlucky draw).
+    std::vector<ap::Grid> grids;
+    for (int k = 0; k < fig2_maps; ++k)
+      grids.push_back(random_obstacles(g, obstacles, 1000 + static_cast<std::uint64_t>(g) * 7 + static_cast<std::uint64_t>(obstacles) + 100003ull * static_cast<std::uint64_t>(k)));
+    const Timing paper = time_corner_to_corner({grids.front()}, ap::Method::paper, repeats);
+    Timing fast = time_corner_to_corner(grids, ap::Method::fast, repeats);
+    const Timing fast_first = time_corner_to_corner({grids.front()}, ap::Method::fast, 1);
+    fast.length = fast_first.length;
+    fast.found = fast_first.found;
     if (paper.found != fast.found || (paper.found && std::abs(paper.length - fast.length) > 1e-9))
       std::printf("  !! methods disagree on %s g=%d o=%d\n", name, g, obstacles);
     for (auto [t, m] : {std::pair{paper, "paper"}, std::pair{fast, "fast"}})
@@ -192,6 +206,7 @@ int main(int argc, char** argv) {
                 name, g, obstacles, paper.total_us / 1000, paper.build_us / 1000, paper.query_us / 1000, fast.total_us / 1000,
                 fast.build_us / 1000, fast.query_us / 1000, fast.length, fast.found ? "" : " (unreachable)");
   };
+  std::printf("fast method: medians over %d seeded maps per point; paper method: the first of them\n", fig2_maps);
   std::printf("== Fig. 2(a): g x g, g^2/5 obstacle cells, corner to corner\n");
   for (int g : {5, 10, 20, 30, 40, 50, 60, 70, 80}) experiment("fig2a", g, g * g / 5, panel_a, g);
   std::printf("== Fig. 2(b): g x g, 20 obstacle cells\n");

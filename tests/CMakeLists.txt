@@ -49,3 +49,27 @@ endforeach()
 
 add_test(NAME cli.server_bad_inputs COMMAND ${CMAKE_COMMAND} -DSERVER=$<TARGET_FILE:autodrone-server>
          -DWORK=${CMAKE_CURRENT_BINARY_DIR}/server-cli -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/server_cli_test.cmake)
+
+# DDS: real server and client processes over loopback DDS, one domain per test.
+# A subscriber built only from the ROS 2 definitions reads the ROS 2 topics.
+idlc_generate(TARGET ros2_reference_types FILES
+  ${CMAKE_CURRENT_SOURCE_DIR}/dds/ros2_reference/Time.idl
+  ${CMAKE_CURRENT_SOURCE_DIR}/dds/ros2_reference/Header.idl
+  ${CMAKE_CURRENT_SOURCE_DIR}/dds/ros2_reference/Geometry.idl
+  ${CMAKE_CURRENT_SOURCE_DIR}/dds/ros2_reference/Nav.idl
+  ${CMAKE_CURRENT_SOURCE_DIR}/dds/ros2_reference/Clock.idl
+  INCLUDES ${CMAKE_CURRENT_SOURCE_DIR}/dds/ros2_reference)
+add_executable(ros2_subscriber dds/ros2_subscriber.c)
+target_link_libraries(ros2_subscriber PRIVATE ros2_reference_types CycloneDDS::ddsc m)
+set(dds_domain 40)
+foreach(t stream order control bad_requests robustness record_replay ros2)
+  add_test(NAME dds.${t} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/dds/${t}_test.sh ${PROJECT_SOURCE_DIR}/build/bin ${dds_domain}
+           ${CMAKE_CURRENT_BINARY_DIR}/dds-${t} $<TARGET_FILE:ros2_subscriber>)
+  set_tests_properties(dds.${t} PROPERTIES LABELS dds TIMEOUT 180
+                       ENVIRONMENT "CYCLONEDDS_URI=file://${PROJECT_SOURCE_DIR}/idl/cyclonedds.xml")
+  math(EXPR dds_domain "${dds_domain} + 1")
+endforeach()
+# Without CYCLONEDDS_URI the programs use the compiled-in loopback configuration.
+add_test(NAME dds.default_config COMMAND ${CMAKE_COMMAND} -E env --unset=CYCLONEDDS_URI
+         bash ${CMAKE_CURRENT_SOURCE_DIR}/dds/default_config_test.sh ${PROJECT_SOURCE_DIR}/build/bin ${dds_domain} ${CMAKE_CURRENT_BINARY_DIR}/dds-default)
+set_tests_properties(dds.default_config PROPERTIES LABELS dds TIMEOUT 60)

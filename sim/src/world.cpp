@@ -139,6 +139,8 @@ struct Drone {
   Vec2 return_from{0, 0};  // where the way home began
   double energy_at_takeoff = 0;
   double busy_time = 0;
+  double plan_us = 0;               // planner wall time spent making the current leg
+  std::uint64_t plan_version = 0;   // increments whenever the leg changes
 };
 
 struct Moving {
@@ -190,7 +192,11 @@ struct World::Impl {
   std::size_t next_timed = 0;
   int collisions = 0, separation_losses = 0, failures = 0;
   std::vector<std::pair<int, int>> separated;  // pairs currently too close, sorted
+  std::vector<Event> between_steps;  // events of calls made between steps
   std::vector<double> planner_us;
+  double plan_clock_us = 0;  // all planner wall time so far
+  std::vector<planner::Polygon> static_rects;  // the merged rectangles of build_statics
+  std::uint64_t map_version = 0;  // increments when the static map changes
   std::map<int, std::unique_ptr<planner::Planner>> global;  // full-knowledge planner per layer
   int refine = 1;  // perception and planning at the map's precision / refine
   std::vector<std::unique_ptr<planner::Planner>> fleet_memory;  // memory: fleet
@@ -286,6 +292,7 @@ struct World::Impl {
   void build_statics() {
     for (b2Body* b : statics) world.DestroyBody(b);
     statics.clear();
+    static_rects.clear();
     const int W = truth.width(), H = truth.height();
     const double p = truth.cell_size();
     std::vector<char> used(static_cast<std::size_t>(W) * static_cast<std::size_t>(H), 0);
@@ -305,8 +312,13 @@ struct World::Impl {
           if (!same) break;
           ++y1;
         }
+        double tallest = 0;
         for (int yy = y; yy <= y1; ++yy)
-          for (int xx = x; xx <= x1; ++xx) used[static_cast<std::size_t>(yy) * W + xx] = 1;
+          for (int xx = x; xx <= x1; ++xx) {
+            used[static_cast<std::size_t>(yy) * W + xx] = 1;
+            tallest = std::max(tallest, truth.obstacle_height(xx, yy));
+          }
+        static_rects.push_back({{Vec2(x * p, y * p), Vec2((x1 + 1) * p, y * p), Vec2((x1 + 1) * p, (y1 + 1) * p), Vec2(x * p, (y1 + 1) * p)}, tallest});
         if (bits == 0) continue;  // below every layer: nothing to hit
         b2BodyDef def;
         def.type = b2_staticBody;
@@ -683,7 +695,9 @@ struct World::Impl {
   planner::PlanResult timed_plan(planner::Planner& pl, const Vec2& a, const Vec2& b) {
     auto t0 = std::chrono::steady_clock::now();
     planner::PlanResult r = pl.plan(a, b);
-    planner_us.push_back(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count());
+    const double us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
+    planner_us.push_back(us);
+    plan_clock_us += us;
     return r;
   }
 
@@ -929,6 +943,7 @@ struct World::Impl {
   // At a stop (or after takeoff): remember what it sees, choose the layer,
   // plan the next leg.
   void perceive_and_plan(Drone& d) {
+    const double clock_at_start = plan_clock_us;
     if (d.outbound && must_turn_back(d)) turn_back(d, "battery low: returning to base");
     const std::vector<int> counts = remember(d);
     int layer = d.layer;
@@ -982,6 +997,8 @@ struct World::Impl {
     ++d.replans;
     d.waits = 0;
     d.legs = std::move(*legs);
+    d.plan_us = plan_clock_us - clock_at_start;
+    ++d.plan_version;
     d.leg = 1;
     d.final_leg = final_leg;
     emit(EventType::replanned, d.view.id, d.view.order, final_leg ? "to goal" : "to stop", d.legs.back());
@@ -1058,6 +1075,8 @@ struct World::Impl {
       }
     if (target == d.view.position) return false;
     d.legs = {d.view.position, target};
+    d.plan_us = 0;
+    ++d.plan_version;
     d.leg = 1;
     d.final_leg = false;
     d.evading = true;
@@ -1214,19 +1233,23 @@ struct World::Impl {
     }
   }
 
+  // Blocks (add) or frees the cells under the polygon's hull in the true world.
+  void change_area(const planner::Polygon& area, bool add, const std::string& by) {
+    for (const planner::Cell& c : truth.cells_under_hull(area.points)) truth.set(c.x, c.y, add, area.height_m);
+    build_statics();
+    global.clear();
+    ++map_version;
+    emit(add ? EventType::obstacle_added : EventType::obstacle_removed, -1, "", by, area.points.front());
+  }
+
   void apply_timed_events() {
     while (next_timed < timed_order.size() && sc.events[timed_order[next_timed]].time <= now) {
       const TimedEventDef& e = sc.events[timed_order[next_timed++]];
       switch (e.kind) {
         case TimedEventKind::add_obstacle:
-        case TimedEventKind::remove_obstacle: {
-          const bool add = e.kind == TimedEventKind::add_obstacle;
-          for (const planner::Cell& c : truth.cells_under_hull(e.polygon.points)) truth.set(c.x, c.y, add, e.polygon.height_m);
-          build_statics();
-          global.clear();
-          emit(add ? EventType::obstacle_added : EventType::obstacle_removed, -1, "", "", e.polygon.points.front());
+        case TimedEventKind::remove_obstacle:
+          change_area(e.polygon, e.kind == TimedEventKind::add_obstacle, "");
           break;
-        }
         case TimedEventKind::add_order: {
           Order o(e.order);
           o.def.release = std::max(o.def.release, now);
@@ -1279,6 +1302,8 @@ struct World::Impl {
 
   void step() {
     events.clear();
+    // Events of changes made between steps (change_area) open this step's list.
+    events.swap(between_steps);
     apply_timed_events();
     rebuild_hash();
     release_orders();
@@ -1358,9 +1383,38 @@ double World::time() const { return impl_->now; }
 std::uint64_t World::steps() const { return impl_->step_count; }
 bool World::finished() const { return impl_->finished(); }
 std::span<const DroneView> World::drones() const { return impl_->views; }
+std::vector<ObstacleView> World::obstacles() const {
+  std::vector<ObstacleView> out;
+  out.reserve(impl_->moving.size());
+  int id = 0;
+  for (const Moving& m : impl_->moving)
+    out.push_back({id++, m.def.name, m.pos, m.vel, m.def.width, m.def.depth, m.def.height});
+  return out;
+}
+const planner::Grid& World::map() const { return impl_->truth; }
+std::span<const planner::Polygon> World::static_obstacles() const { return impl_->static_rects; }
+std::uint64_t World::map_version() const { return impl_->map_version; }
+
+SubmitResult World::change_area(const planner::Polygon& area, bool add, const std::string& by) {
+  if (area.points.empty()) return {false, "the polygon has no points"};
+  for (const Vec2& v : area.points)
+    if (!std::isfinite(v.x()) || !std::isfinite(v.y())) return {false, "a polygon point is not finite"};
+  if (add && !(area.height_m > 0)) return {false, "the obstacle height must be > 0 m"};
+  if (impl_->truth.cells_under_hull(area.points).empty()) return {false, "the polygon covers no cell of the map"};
+  // The change's event belongs to the next step's list (callers read events after a step).
+  std::vector<Event> step_list;
+  step_list.swap(impl_->events);
+  impl_->change_area(area, add, by);
+  impl_->between_steps.insert(impl_->between_steps.end(), impl_->events.begin(), impl_->events.end());
+  impl_->events.swap(step_list);
+  return {true, ""};
+}
+
 DronePlan World::plan(int drone) const {
   const Drone& d = impl_->drones.at(static_cast<std::size_t>(drone));
   DronePlan p;
+  p.planner_us = d.plan_us;
+  p.version = d.plan_version;
   if (d.view.phase == Phase::cruise) p.leg.assign(d.legs.begin(), d.legs.end());
   p.stops = d.stops;
   p.goal = d.goal;

@@ -60,6 +60,17 @@ struct DronePlan {
   std::vector<Vec2> stops;  ///< intermediate stops reached on this journey
   Vec2 goal{0, 0};          ///< destination, or home on the way back
   bool to_goal = false;     ///< the leg ends at the goal
+  double planner_us = 0;    ///< planner wall time spent making the leg (not part of the event log)
+  std::uint64_t version = 0;  ///< increments whenever the leg changes
+};
+
+/// What a client sees of a slowly moving obstacle: an axis-aligned box.
+struct ObstacleView {
+  int id = 0;
+  std::string name;
+  Vec2 position{0, 0};  ///< centre, m
+  Vec2 velocity{0, 0};  ///< m/s
+  double width = 0, depth = 0, height = 0;  ///< m
 };
 
 struct OrderMetrics {
@@ -131,6 +142,19 @@ class World {
   /// True when every order is settled and every drone is home, or the end time passed.
   bool finished() const;
   std::span<const DroneView> drones() const;
+  /// The slowly moving obstacles now, in scenario order (id = index).
+  std::vector<ObstacleView> obstacles() const;
+  /// The static obstacles now (timed events and change_area alter it).
+  const planner::Grid& map() const;
+  /// The static obstacles as merged rectangles (counter-clockwise, metres) with their tallest height.
+  std::span<const planner::Polygon> static_obstacles() const;
+  /// Increments whenever the static map changes.
+  std::uint64_t map_version() const;
+  /// Between steps: blocks (add) or frees every cell under the polygon's convex
+  /// hull, with height area.height_m (m, > 0 when adding); `by` names who asked
+  /// (it appears in the event's detail). Rejected if a point is not finite or
+  /// the polygon covers no cell.
+  SubmitResult change_area(const planner::Polygon& area, bool add, const std::string& by);
   /// The current plan of drone `drone` (0 <= drone < drones().size()).
   DronePlan plan(int drone) const;
   Metrics metrics() const;

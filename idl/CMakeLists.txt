@@ -1,0 +1,19 @@
+# idl: the DDS types (compiled by idlc), the loopback configuration, and the
+# small RAII wrapper over the Cyclone DDS C API that server and clients share.
+
+idlc_generate(TARGET autodrone_idl_types FILES
+  ${CMAKE_CURRENT_SOURCE_DIR}/autodrone.idl
+  ${CMAKE_CURRENT_SOURCE_DIR}/ros2/ros2.idl
+  DEFAULT_EXTENSIBILITY appendable)
+
+# The shipped configuration, compiled in: used when CYCLONEDDS_URI is unset.
+file(READ ${CMAKE_CURRENT_SOURCE_DIR}/cyclonedds.xml AUTODRONE_LOOPBACK_XML)
+configure_file(src/loopback_config.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/loopback_config.cpp @ONLY)
+
+add_library(autodrone_idl STATIC src/dds.cpp src/json.cpp ${CMAKE_CURRENT_BINARY_DIR}/loopback_config.cpp)
+add_library(autodrone::idl ALIAS autodrone_idl)
+target_include_directories(autodrone_idl PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+# The generated C is compiled once, into this library; its headers are public.
+target_include_directories(autodrone_idl PUBLIC ${CMAKE_CURRENT_BINARY_DIR})
+target_link_libraries(autodrone_idl PUBLIC CycloneDDS::ddsc nlohmann_json::nlohmann_json PRIVATE autodrone_idl_types autodrone_warnings)
+target_compile_definitions(autodrone_idl PUBLIC AUTODRONE_DDS_CONFIG_FILE="${CMAKE_CURRENT_SOURCE_DIR}/cyclonedds.xml")

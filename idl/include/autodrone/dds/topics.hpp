@@ -1,0 +1,68 @@
+#pragma once
+// Every topic AutoDrone publishes or reads: its name, type and QoS, in one
+// table, so the server, the clients, the recorder and the replayer agree.
+// docs/dds.md explains each.
+
+#include "autodrone.h"
+#include "ros2.h"
+#include "autodrone/dds/dds.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <span>
+#include <string_view>
+
+namespace autodrone::dds {
+
+/// QoS profiles of the topics (see Qos).
+enum class Profile { latched, sensor_data, reliable_keep_all, reliable };
+
+/// A topic of the AutoDrone system, with type-erased sample <-> JSON codecs.
+struct TopicInfo {
+  std::string_view name;        ///< DDS topic name, e.g. "autodrone/drone_state", "rt/map"
+  std::string_view short_name;  ///< e.g. "drone_state", "map"
+  const dds_topic_descriptor_t* descriptor;
+  Profile profile;
+  int32_t depth;                ///< keep-last depth, or max_samples for keep-all
+  bool from_clients;            ///< written by clients and read by the server
+  /// The sample as JSON (strings, numbers, arrays; enums by name).
+  nlohmann::json (*to_json)(const void* sample);
+  /// Fills a zeroed sample from JSON (throws std::runtime_error naming the
+  /// field); free with dds_sample_free(sample, descriptor, DDS_FREE_CONTENTS).
+  void (*from_json)(const nlohmann::json& j, void* sample);
+};
+
+/// All topics, in a fixed order.
+std::span<const TopicInfo> topics();
+/// A topic by DDS name or short name; nullptr if unknown.
+const TopicInfo* find_topic(std::string_view name);
+/// The QoS of a topic's readers and writers (they are the same profile).
+Qos qos_for(const TopicInfo& t);
+
+// Topic names (the table's entries).
+inline constexpr const char* kWorldTopic = "autodrone/world";
+inline constexpr const char* kDroneStateTopic = "autodrone/drone_state";
+inline constexpr const char* kObstacleStateTopic = "autodrone/obstacle_state";
+inline constexpr const char* kPlanTopic = "autodrone/plan";
+inline constexpr const char* kEventTopic = "autodrone/event";
+inline constexpr const char* kStatusTopic = "autodrone/status";
+inline constexpr const char* kOrderRequestTopic = "autodrone/order_request";
+inline constexpr const char* kCommandRequestTopic = "autodrone/command_request";
+inline constexpr const char* kReplyTopic = "autodrone/reply";
+inline constexpr const char* kMapTopic = "rt/map";                 ///< nav_msgs/OccupancyGrid
+inline constexpr const char* kPosesTopic = "rt/drones/poses";      ///< geometry_msgs/PoseArray
+inline constexpr const char* kClockTopic = "rt/clock";             ///< rosgraph_msgs/Clock
+
+/// Events are kept (keep-all) up to this many unacknowledged samples per writer.
+inline constexpr int32_t kEventHistory = 65536;
+
+/// The JSON codec of one generated type.
+template <class T>
+nlohmann::json to_json(const T& sample);
+template <class T>
+void from_json(const nlohmann::json& j, T& sample);
+
+/// Name of a Phase ("idle", "cruise", ...), as the simulation spells it.
+const char* phase_name(autodrone_msg_Phase p);
+
+}  // namespace autodrone::dds

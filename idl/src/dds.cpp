@@ -1,0 +1,110 @@
+#include "autodrone/dds/dds.hpp"
+
+#include <cstdlib>
+#include <mutex>
+#include <set>
+#include <thread>
+
+namespace autodrone::dds {
+
+dds_return_t check(dds_return_t rc, std::string_view what) {
+  if (rc < 0) throw Error(std::string(what) + ": " + dds_strretcode(rc), rc);
+  return rc;
+}
+
+void Entity::reset() {
+  if (handle_ > 0) (void)dds_delete(handle_);
+  handle_ = 0;
+}
+
+Qos::Qos() : q_(dds_create_qos()) {
+  if (!q_) throw Error("dds_create_qos: out of memory", DDS_RETCODE_OUT_OF_RESOURCES);
+}
+Qos::~Qos() {
+  if (q_) dds_delete_qos(q_);
+}
+
+Qos Qos::sensor_data(int32_t depth) {
+  Qos q;
+  dds_qset_reliability(q.q_, DDS_RELIABILITY_BEST_EFFORT, 0);
+  dds_qset_durability(q.q_, DDS_DURABILITY_VOLATILE);
+  dds_qset_history(q.q_, DDS_HISTORY_KEEP_LAST, depth);
+  return q;
+}
+Qos Qos::latched(int32_t depth) {
+  Qos q;
+  dds_qset_reliability(q.q_, DDS_RELIABILITY_RELIABLE, DDS_MSECS(100));
+  dds_qset_durability(q.q_, DDS_DURABILITY_TRANSIENT_LOCAL);
+  dds_qset_history(q.q_, DDS_HISTORY_KEEP_LAST, depth);
+  return q;
+}
+Qos Qos::reliable(int32_t depth) {
+  Qos q;
+  dds_qset_reliability(q.q_, DDS_RELIABILITY_RELIABLE, DDS_MSECS(100));
+  dds_qset_durability(q.q_, DDS_DURABILITY_VOLATILE);
+  dds_qset_history(q.q_, DDS_HISTORY_KEEP_LAST, depth);
+  return q;
+}
+Qos Qos::reliable_keep_all(int32_t max_samples) {
+  Qos q;
+  // max_blocking_time 0: a full history makes dds_write return TIMEOUT at
+  // once instead of stalling the caller (the server queues and retries).
+  dds_qset_reliability(q.q_, DDS_RELIABILITY_RELIABLE, 0);
+  dds_qset_durability(q.q_, DDS_DURABILITY_VOLATILE);
+  dds_qset_history(q.q_, DDS_HISTORY_KEEP_ALL, 0);
+  dds_qset_resource_limits(q.q_, max_samples, DDS_LENGTH_UNLIMITED, DDS_LENGTH_UNLIMITED);
+  return q;
+}
+
+namespace {
+// A domain may be created once per process; participants on it share it.
+std::mutex domains_mutex;
+std::set<dds_domainid_t> domains_created;
+}  // namespace
+
+Participant::Participant(dds_domainid_t domain) {
+  if (domain > 232) throw Error("domain " + std::to_string(domain) + ": must be 0..232", DDS_RETCODE_BAD_PARAMETER);
+  const char* uri = std::getenv("CYCLONEDDS_URI");
+  if (uri == nullptr || *uri == '\0') {
+    std::lock_guard lock(domains_mutex);
+    if (!domains_created.count(domain)) {
+      const std::string xml(loopback_config());
+      domain_ = Entity(check(dds_create_domain(domain, xml.c_str()), "dds_create_domain " + std::to_string(domain) + " (loopback configuration)"));
+      domains_created.insert(domain);
+    }
+  }
+  participant_ = Entity(check(dds_create_participant(domain, nullptr, nullptr), "dds_create_participant on domain " + std::to_string(domain)));
+}
+
+WaitSet::WaitSet(const Participant& p) : waitset_(check(dds_create_waitset(p.get()), "dds_create_waitset")) {}
+
+void WaitSet::add(dds_entity_t reader) {
+  Entity cond(check(dds_create_readcondition(reader, DDS_ANY_STATE), "dds_create_readcondition"));
+  check(dds_waitset_attach(waitset_.get(), cond.get(), cond.get()), "dds_waitset_attach");
+  conditions_.push_back(std::move(cond));
+}
+
+int WaitSet::wait(std::chrono::nanoseconds timeout) {
+  return check(dds_waitset_wait(waitset_.get(), nullptr, 0, timeout.count()), "dds_waitset_wait");
+}
+
+bool wait_for_matched_publication(dds_entity_t writer, uint32_t n, std::chrono::milliseconds timeout) {
+  const auto until = std::chrono::steady_clock::now() + timeout;
+  for (;;) {
+    dds_publication_matched_status_t st{};
+    check(dds_get_publication_matched_status(writer, &st), "dds_get_publication_matched_status");
+    if (st.current_count >= n) return true;
+    if (std::chrono::steady_clock::now() >= until) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+}
+
+bool wait_for_data(dds_entity_t reader, std::chrono::milliseconds timeout) {
+  const dds_entity_t participant = check(dds_get_participant(reader), "dds_get_participant");
+  Entity ws(check(dds_create_waitset(participant), "dds_create_waitset"));
+  Entity cond(check(dds_create_readcondition(reader, DDS_ANY_STATE), "dds_create_readcondition"));
+  check(dds_waitset_attach(ws.get(), cond.get(), 0), "dds_waitset_attach");
+  return check(dds_waitset_wait(ws.get(), nullptr, 0, DDS_MSECS(timeout.count())), "dds_waitset_wait") > 0;
+}
+
+}  // namespace autodrone::dds

@@ -3,3 +3,7 @@ target_link_libraries(autodrone-bench-planner PRIVATE autodrone::planner CLI11::
 target_compile_definitions(autodrone-bench-planner PRIVATE AUTODRONE_MAPS_DIR="${PROJECT_SOURCE_DIR}/scenarios/maps")
 add_executable(autodrone-bench-sim sim_bench.cpp)
 target_link_libraries(autodrone-bench-sim PRIVATE autodrone::sim CLI11::CLI11 autodrone_warnings)
+# Streaming: links only the DDS side; runs the server and the city generator as processes.
+add_executable(autodrone-bench-dds dds_bench.cpp)
+target_link_libraries(autodrone-bench-dds PRIVATE autodrone::idl CLI11::CLI11 autodrone_warnings)
+add_dependencies(autodrone-bench-dds autodrone-server autodrone-bench-sim)

@@ -37,7 +37,7 @@ double finite_or(double v, double fallback) { return std::isfinite(v) ? v : fall
 DdsBridge::DdsBridge(dds_domainid_t domain, const sim::World& world, double rate_hz)
     : world_(world),
       period_s_(1.0 / rate_hz),
-      participant_(domain),
+      participant_(domain, dds::kWriteBatchConfig),
       world_topic_(participant_, autodrone_msg_World_desc, dds::kWorldTopic),
       state_topic_(participant_, autodrone_msg_DroneState_desc, dds::kDroneStateTopic),
       obstacle_topic_(participant_, autodrone_msg_ObstacleState_desc, dds::kObstacleStateTopic),
@@ -178,17 +178,20 @@ void DdsBridge::after_step(double wall_s) {
   const double sim_now = world_.time();
   // State goes out every 1/rate s of sim time, at most rate times per wall
   // second (fast time), and at least once a wall second (paused).
-  const bool wall_due = wall_s - last_state_wall_ >= period_s_;
-  const bool sim_due = sim_now - last_state_sim_ >= period_s_ - 1e-9;
+  // Sim-time ticks on a fixed grid (k / rate), so steps of 1/step_hz do not
+  // stretch the period; the wall limit allows some jitter.
+  const bool wall_due = wall_s - last_state_wall_ >= 0.8 * period_s_;
+  const bool sim_due = sim_now >= next_state_sim_ - 1e-9;
   if (!(wall_due && (sim_due || wall_s - last_state_wall_ >= 1.0))) return;
   last_state_wall_ = wall_s;
-  last_state_sim_ = sim_now;
+  next_state_sim_ = (std::floor(sim_now / period_s_ + 1e-9) + 1) * period_s_;
   auto snap = std::make_unique<Snapshot>();
   snap->sim_time = sim_now;
   snap->drones.assign(world_.drones().begin(), world_.drones().end());
   snap->obstacles = world_.obstacles();
   {
     std::lock_guard lock(mutex_);
+    if (pending_) ++snapshots_skipped_;
     pending_ = std::move(snap);  // an unwritten older snapshot is dropped: state is best-effort
   }
   wake_.notify_one();
@@ -233,7 +236,8 @@ void DdsBridge::write_events_snapshot(const std::vector<sim::DroneView>& drones,
     s.order = c_str(d.order);
     s.returning = d.returning;
     s.next_waypoint = {d.next_waypoint.x(), d.next_waypoint.y()};
-    state_writer_.write(s);
+    state_writer_.write_batched(s);
+    ++state_samples_;
     const double half = d.heading_deg * M_PI / 360.0;
     poses.push_back({{d.position.x(), d.position.y(), d.altitude}, {0, 0, std::sin(half), std::cos(half)}});
   }
@@ -247,8 +251,10 @@ void DdsBridge::write_events_snapshot(const std::vector<sim::DroneView>& drones,
     s.width_m = o.width;
     s.depth_m = o.depth;
     s.height_m = std::min(o.height, 3.0e38);
-    obstacle_writer_.write(s);
+    obstacle_writer_.write_batched(s);
   }
+  state_writer_.flush();
+  obstacle_writer_.flush();
   static const std::string frame = "map";
   geometry_msgs_msg_dds__PoseArray_ pa{};
   pa.header.stamp = ros_time(sim_time);
@@ -280,6 +286,9 @@ void DdsBridge::publish_status(const RunState& run) {
   s.on_time_rate = m.on_time_rate;
   s.deliveries_per_hour = m.deliveries_per_hour;
   s.planner_p99_us = m.planner_us_p99;
+  s.state_samples = state_samples_;
+  s.state_snapshots_skipped = snapshots_skipped_;
+  s.events_queued = event_queue_.size();
   status_writer_.write(s);
 }
 

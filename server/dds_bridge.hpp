@@ -107,7 +107,7 @@ class DdsBridge {
   std::deque<sim::Event> event_queue_;
   std::vector<std::uint64_t> plan_versions_;  // last published, per drone
   std::vector<std::uint8_t> plan_leg_empty_;
-  double last_state_sim_ = -1e300, last_state_wall_ = -1e300;
+  double next_state_sim_ = 0, last_state_wall_ = -1e300;
 
   // The publisher thread: the latest snapshot, replaced if not yet written.
   struct Snapshot {
@@ -119,6 +119,7 @@ class DdsBridge {
   std::condition_variable wake_;
   std::unique_ptr<Snapshot> pending_;
   bool quit_ = false;
+  std::atomic<std::uint64_t> state_samples_{0}, snapshots_skipped_{0};
   std::thread publisher_;
 };
 

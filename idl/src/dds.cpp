@@ -62,14 +62,18 @@ std::mutex domains_mutex;
 std::set<dds_domainid_t> domains_created;
 }  // namespace
 
-Participant::Participant(dds_domainid_t domain) {
+Participant::Participant(dds_domainid_t domain, std::string_view extra_config) {
   if (domain > 232) throw Error("domain " + std::to_string(domain) + ": must be 0..232", DDS_RETCODE_BAD_PARAMETER);
   const char* uri = std::getenv("CYCLONEDDS_URI");
-  if (uri == nullptr || *uri == '\0') {
+  const bool have_uri = uri != nullptr && *uri != '\0';
+  if (!have_uri || !extra_config.empty()) {
     std::lock_guard lock(domains_mutex);
     if (!domains_created.count(domain)) {
-      const std::string xml(loopback_config());
-      domain_ = Entity(check(dds_create_domain(domain, xml.c_str()), "dds_create_domain " + std::to_string(domain) + " (loopback configuration)"));
+      // A configuration is a comma-separated list of files and XML fragments,
+      // later ones overriding earlier ones.
+      std::string config = have_uri ? std::string(uri) : std::string(loopback_config());
+      if (!extra_config.empty()) config += "," + std::string(extra_config);
+      domain_ = Entity(check(dds_create_domain(domain, config.c_str()), "dds_create_domain " + std::to_string(domain)));
       domains_created.insert(domain);
     }
   }

@@ -192,6 +192,7 @@ struct World::Impl {
   std::size_t next_timed = 0;
   int collisions = 0, separation_losses = 0, failures = 0;
   std::vector<std::pair<int, int>> separated;  // pairs currently too close, sorted
+  std::multimap<double, std::size_t> unreleased;  // (release time, order index)
   std::vector<Event> between_steps;  // events of calls made between steps
   std::vector<double> planner_us;
   double plan_clock_us = 0;  // all planner wall time so far
@@ -267,6 +268,7 @@ struct World::Impl {
     for (const OrderDef& o : sc.orders) orders.emplace_back(o);
     generate_orders();
     std::stable_sort(orders.begin(), orders.end(), [](const Order& a, const Order& b) { return a.def.release < b.def.release; });
+    for (std::size_t i = 0; i < orders.size(); ++i) queue_order(i);
     for (std::size_t i = 0; i < sc.events.size(); ++i) timed_order.push_back(i);
     std::stable_sort(timed_order.begin(), timed_order.end(), [&](std::size_t a, std::size_t b) { return sc.events[a].time < sc.events[b].time; });
     views.resize(drones.size());
@@ -482,9 +484,19 @@ struct World::Impl {
     return std::nullopt;
   }
 
+  // Orders are released through a queue by release time, so a long order
+  // list costs nothing per step; due orders go out in list order, as before.
+  void queue_order(std::size_t i) { unreleased.emplace(orders[i].def.release, i); }
   void release_orders() {
-    for (Order& o : orders) {
-      if (o.released || o.def.release > now) continue;
+    std::vector<std::size_t> due;
+    while (!unreleased.empty() && unreleased.begin()->first <= now) {
+      due.push_back(unreleased.begin()->second);
+      unreleased.erase(unreleased.begin());
+    }
+    std::sort(due.begin(), due.end());
+    for (std::size_t i : due) {
+      Order& o = orders[i];
+      if (o.released) continue;
       o.released = true;
       o.m.id = o.def.id;
       emit(EventType::order_released, -1, o.def.id, "", o.def.destination);
@@ -1254,6 +1266,7 @@ struct World::Impl {
           Order o(e.order);
           o.def.release = std::max(o.def.release, now);
           orders.push_back(o);
+          queue_order(orders.size() - 1);
           break;
         }
         case TimedEventKind::fail_drone:
@@ -1430,6 +1443,7 @@ SubmitResult World::submit(const OrderDef& order) {
   Order o(order);
   o.def.release = std::max(order.release, impl_->now);
   impl_->orders.push_back(o);
+  impl_->queue_order(impl_->orders.size() - 1);
   return {true, ""};
 }
 

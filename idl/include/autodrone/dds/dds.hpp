@@ -33,6 +33,11 @@ dds_return_t check(dds_return_t rc, std::string_view what);
 /// The project's loopback configuration (idl/cyclonedds.xml), compiled in.
 std::string_view loopback_config();
 
+/// A configuration fragment that batches small writes into shared packets
+/// (Cyclone's Internal/WriteBatch): for a publisher that calls flush().
+inline constexpr std::string_view kWriteBatchConfig =
+    "<CycloneDDS><Domain id=\"any\"><Internal><WriteBatch>true</WriteBatch></Internal></Domain></CycloneDDS>";
+
 /// An owned entity handle; deleted on destruction. Move-only.
 class Entity {
  public:
@@ -83,9 +88,11 @@ class Qos {
 
 /// A participant on `domain` (0..232). When CYCLONEDDS_URI is unset the domain
 /// is created with the loopback configuration, so traffic stays on 127.0.0.1.
+/// `extra_config`, an XML fragment, is applied on top of either (the server
+/// uses it to batch writes; see Writer::write_batched).
 class Participant {
  public:
-  explicit Participant(dds_domainid_t domain = 0);
+  explicit Participant(dds_domainid_t domain = 0, std::string_view extra_config = {});
   dds_entity_t get() const { return participant_.get(); }
 
  private:
@@ -116,11 +123,20 @@ class Writer {
   Writer(const Participant& p, const Topic<T>& t, const Qos& qos)
       : writer_(check(dds_create_writer(p.get(), t.get(), qos.get(), nullptr), "dds_create_writer " + t.name())), topic_(t.name()) {}
   bool write(const T& sample) {
+    if (!write_batched(sample)) return false;
+    flush();
+    return true;
+  }
+  /// Like write, but with write batching on (kWriteBatchConfig) the sample may
+  /// wait in the writer until flush(): many small samples share packets.
+  bool write_batched(const T& sample) {
     const dds_return_t rc = dds_write(writer_.get(), &sample);
     if (rc == DDS_RETCODE_TIMEOUT) return false;
     check(rc, "dds_write " + topic_);
     return true;
   }
+  /// Sends what write_batched left in the writer.
+  void flush() { dds_write_flush(writer_.get()); }  // returns nothing in Cyclone 0.10
   /// Disposes the instance whose key fields `sample` holds.
   void dispose(const T& sample) { check(dds_dispose(writer_.get(), &sample), "dds_dispose " + topic_); }
   /// Readers currently matched.

@@ -1,0 +1,280 @@
+// Streaming benchmark: the real server streams N drones' DroneState at R Hz
+// to one and to three subscriber processes, at real time; the subscribers
+// count what arrives (samples per second, loss, latency) and the simulation's
+// real-time factor is read from Status meanwhile. In the same run ddsperf
+// (cyclonedds-tools) measures the machine's ceiling between two processes.
+// Links only the DDS types and wrapper: the server and the city generator
+// (autodrone-bench-sim --write-scenario) run as separate processes.
+#include "autodrone/dds/dds.hpp"
+#include "autodrone/dds/topics.hpp"
+
+#include <CLI/CLI.hpp>
+
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <numeric>
+#include <cstring>
+#include <fcntl.h>
+#include <regex>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+extern char** environ;
+namespace dds = autodrone::dds;
+namespace fs = std::filesystem;
+using namespace std::chrono_literals;
+
+namespace {
+
+pid_t spawn(const std::vector<std::string>& args, const std::string& out_file) {
+  std::vector<char*> argv;
+  for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_addopen(&fa, STDOUT_FILENO, out_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_adddup2(&fa, STDOUT_FILENO, STDERR_FILENO);
+  pid_t pid = 0;
+  const int rc = posix_spawn(&pid, argv[0], &fa, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&fa);
+  if (rc != 0) throw std::runtime_error("cannot start " + args[0] + ": " + std::strerror(rc));
+  return pid;
+}
+int wait_exit(pid_t pid) {
+  int status = 0;
+  waitpid(pid, &status, 0);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+}
+std::string slurp(const std::string& f) {
+  std::ifstream in(f);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+double pct(std::vector<double> v, double q) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  return v[std::min(v.size() - 1, static_cast<std::size_t>(q * static_cast<double>(v.size())))];
+}
+
+// Subscriber mode: count DroneState for `seconds` after a 1 s warm-up.
+int subscribe(int domain, double seconds, const std::string& result) {
+  dds::Participant p(static_cast<dds_domainid_t>(domain));
+  dds::Topic<autodrone_msg_DroneState> t(p, autodrone_msg_DroneState_desc, dds::kDroneStateTopic);
+  dds::Reader<autodrone_msg_DroneState> r(p, t, dds::qos_for(*dds::find_topic(dds::kDroneStateTopic)));
+  std::map<double, long> per_snapshot;
+  std::vector<double> latency_us;
+  long samples = 0;
+  const auto warm = std::chrono::steady_clock::now() + 1s;
+  while (std::chrono::steady_clock::now() < warm) {
+    r.wait(50ms);
+    r.take([](const autodrone_msg_DroneState&, const dds_sample_info_t&) {});
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto until = t0 + std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(seconds));
+  while (std::chrono::steady_clock::now() < until) {
+    r.wait(20ms);
+    const dds_time_t now = dds_time();
+    r.take([&](const autodrone_msg_DroneState& s, const dds_sample_info_t& info) {
+      ++samples;
+      ++per_snapshot[s.sim_time];
+      if (samples % 16 == 0) latency_us.push_back(static_cast<double>(now - info.source_timestamp) / 1e3);
+    });
+  }
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  // Loss within the snapshots seen whole-window (the first and last may be cut).
+  long got = 0, snapshots = 0, most = 0;
+  for (auto& [t_sim, n] : per_snapshot) most = std::max(most, n);
+  if (per_snapshot.size() > 2) {
+    auto b = std::next(per_snapshot.begin()), e = std::prev(per_snapshot.end());
+    for (auto it = b; it != e; ++it) { got += it->second; ++snapshots; }
+  }
+  std::ofstream(result) << nlohmann::json{{"samples", samples}, {"wall_s", wall}, {"snapshots", snapshots}, {"received_in_snapshots", got},
+                                          {"drones_per_snapshot", most}, {"latency_p50_us", pct(latency_us, 0.5)},
+                                          {"latency_p99_us", pct(latency_us, 0.99)}}
+                                .dump()
+                        << "\n";
+  return 0;
+}
+
+struct CaseResult {
+  int drones = 0, subscribers = 0;
+  double rate_hz = 0, samples_per_s = 0, loss = 0, latency_p50_us = 0, latency_p99_us = 0, rtf_mean = 0, rtf_min = 0, snapshot_hz = 0;
+  long skipped = 0;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"AutoDrone streaming benchmark: DroneState to subscribers over loopback DDS"};
+  std::vector<int> counts{1000, 10000};
+  std::vector<int> subscriber_counts{1, 3};
+  double rate = 10, seconds = 15;
+  int domain = 150;
+  std::string out_dir = "build/bench", sub_result;
+  bool sub_mode = false;
+  app.add_option("--drones", counts, "fleet sizes");
+  app.add_option("--subscribers", subscriber_counts, "subscriber processes per run");
+  app.add_option("--rate", rate, "DroneState rate, Hz")->check(CLI::PositiveNumber);
+  app.add_option("--seconds", seconds, "measured seconds per run")->check(CLI::PositiveNumber);
+  app.add_option("--domain", domain, "first DDS domain to use")->check(CLI::Range(0, 200));
+  app.add_option("--out", out_dir, "directory for CSV and SVG");
+  app.add_flag("--subscriber-mode", sub_mode, "(internal) run as one counting subscriber");
+  app.add_option("--result", sub_result, "(internal) where the subscriber writes its counts");
+  CLI11_PARSE(app, argc, argv);
+  if (sub_mode) return subscribe(domain, seconds, sub_result);
+
+  // Everything this benchmark starts stays on loopback: the project's configuration.
+  if (!std::getenv("CYCLONEDDS_URI")) setenv("CYCLONEDDS_URI", std::string(dds::loopback_config()).c_str(), 1);
+  std::setvbuf(stdout, nullptr, _IOLBF, 0);
+  fs::create_directories(out_dir);
+  const fs::path bin = fs::canonical("/proc/self/exe").parent_path();
+  const std::string work = out_dir + "/dds-work";
+  fs::create_directories(work);
+
+  // The ceiling: ddsperf between two processes, reliable 64-byte samples.
+  double ceiling_ks = 0;
+  {
+    const std::string d = std::to_string(domain + 50);
+    const pid_t pub = spawn({"/usr/bin/ddsperf", "-D", "6", "-i", d, "pub", "size", "64"}, work + "/ddsperf-pub.txt");
+    const pid_t sub = spawn({"/usr/bin/ddsperf", "-D", "6", "-i", d, "sub"}, work + "/ddsperf-sub.txt");
+    wait_exit(sub);
+    wait_exit(pub);
+    std::vector<double> rates;
+    const std::string out = slurp(work + "/ddsperf-sub.txt");
+    const std::regex re("rate ([0-9.]+) kS/s");
+    for (auto it = std::sregex_iterator(out.begin(), out.end(), re); it != std::sregex_iterator(); ++it) rates.push_back(std::stod((*it)[1]));
+    ceiling_ks = pct(rates, 0.5);
+    std::printf("ddsperf ceiling (reliable, 64 B, two processes): %.0f k samples/s (median of %zu seconds)\n", ceiling_ks, rates.size());
+  }
+
+  std::vector<CaseResult> results;
+  int dom = domain;
+  for (int n : counts) {
+    const std::string scenario = work + "/city-" + std::to_string(n) + ".yaml";
+    if (wait_exit(spawn({(bin / "autodrone-bench-sim").string(), "--drones", std::to_string(n), "--seconds", "3600", "--write-scenario", scenario},
+                        work + "/write.txt")) != 0) {
+      std::fprintf(stderr, "autodrone-bench-dds: cannot write the scenario: %s\n", slurp(work + "/write.txt").c_str());
+      return 1;
+    }
+    for (int subs : subscriber_counts) {
+      ++dom;
+      const pid_t server = spawn({(bin / "autodrone-server").string(), "--scenario", scenario, "--domain", std::to_string(dom), "--rate",
+                                  std::to_string(rate), "--speed", "1", "--quiet"},
+                                 work + "/server.txt");
+      // Wait for the server's first Status, then start the subscribers.
+      dds::Participant p(static_cast<dds_domainid_t>(dom));
+      dds::Topic<autodrone_msg_Status> st(p, autodrone_msg_Status_desc, dds::kStatusTopic);
+      dds::Reader<autodrone_msg_Status> status(p, st, dds::qos_for(*dds::find_topic(dds::kStatusTopic)));
+      bool up = false;
+      for (int k = 0; k < 600 && !up; ++k) {
+        status.wait(100ms);
+        up = status.take([](const autodrone_msg_Status&, const dds_sample_info_t&) {}) > 0;
+      }
+      if (!up) {
+        kill(server, SIGKILL);
+        std::fprintf(stderr, "autodrone-bench-dds: the server did not start: %s\n", slurp(work + "/server.txt").c_str());
+        return 1;
+      }
+      std::vector<pid_t> sub_pids;
+      for (int k = 0; k < subs; ++k)
+        sub_pids.push_back(spawn({(bin / "autodrone-bench-dds").string(), "--subscriber-mode", "--domain", std::to_string(dom), "--seconds",
+                                  std::to_string(seconds), "--result", work + "/sub" + std::to_string(k) + ".json"},
+                                 work + "/sub" + std::to_string(k) + ".txt"));
+      std::vector<double> rtf;
+      std::uint64_t skipped0 = ~0ull, skipped1 = 0;
+      double fleet = n;  // the drones the server really has (a base may not fit on the map)
+      const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds + 2);
+      while (std::chrono::steady_clock::now() < until) {
+        status.wait(200ms);
+        status.take([&](const autodrone_msg_Status& s, const dds_sample_info_t&) {
+          if (s.sim_time > 5) rtf.push_back(s.real_time_factor);
+          fleet = s.drones;
+          if (skipped0 == ~0ull) skipped0 = s.state_snapshots_skipped;
+          skipped1 = s.state_snapshots_skipped;
+        });
+      }
+      for (pid_t s : sub_pids) wait_exit(s);
+      kill(server, SIGTERM);
+      wait_exit(server);
+      CaseResult r;
+      r.drones = n;
+      r.subscribers = subs;
+      r.rate_hz = rate;
+      double samples = 0, wall = 0, got = 0, expected = 0, snapshots = 0;
+      std::vector<double> p50, p99;
+      for (int k = 0; k < subs; ++k) {
+        const nlohmann::json j = nlohmann::json::parse(slurp(work + "/sub" + std::to_string(k) + ".json"), nullptr, false);
+        if (j.is_discarded()) {
+          std::fprintf(stderr, "autodrone-bench-dds: subscriber %d failed: %s\n", k, slurp(work + "/sub" + std::to_string(k) + ".txt").c_str());
+          return 1;
+        }
+        samples += j["samples"].get<double>();
+        wall = std::max(wall, j["wall_s"].get<double>());
+        got += j["received_in_snapshots"].get<double>();
+        expected += j["snapshots"].get<double>() * fleet;
+        snapshots += j["snapshots"].get<double>();
+        p50.push_back(j["latency_p50_us"].get<double>());
+        p99.push_back(j["latency_p99_us"].get<double>());
+      }
+      r.samples_per_s = wall > 0 ? samples / wall : 0;
+      r.loss = expected > 0 ? 1 - got / expected : 1;
+      r.latency_p50_us = pct(p50, 0.5);
+      r.latency_p99_us = *std::max_element(p99.begin(), p99.end());
+      r.rtf_mean = rtf.empty() ? 0 : std::accumulate(rtf.begin(), rtf.end(), 0.0) / static_cast<double>(rtf.size());
+      r.rtf_min = rtf.empty() ? 0 : *std::min_element(rtf.begin(), rtf.end());
+      r.snapshot_hz = wall > 0 ? snapshots / subs / wall : 0;
+      r.skipped = static_cast<long>(skipped1 - (skipped0 == ~0ull ? 0 : skipped0));
+      results.push_back(r);
+      std::printf("%6d drones at %.0f Hz to %d subscriber(s): %8.0f samples/s delivered in all, loss %.3f %%, latency p50 %.0f us p99 %.0f us, "
+                  "snapshots %.1f Hz (skipped %ld), real-time factor mean %.2f min %.2f\n",
+                  n, rate, subs, r.samples_per_s, 100 * r.loss, r.latency_p50_us, r.latency_p99_us, r.snapshot_hz, r.skipped, r.rtf_mean, r.rtf_min);
+    }
+  }
+  std::ofstream csv(out_dir + "/dds.csv");
+  csv << "drones,rate_hz,subscribers,samples_per_s,loss,latency_p50_us,latency_p99_us,snapshot_hz,snapshots_skipped,rtf_mean,rtf_min,ddsperf_ceiling_ks\n";
+  for (const CaseResult& r : results)
+    csv << r.drones << "," << r.rate_hz << "," << r.subscribers << "," << r.samples_per_s << "," << r.loss << "," << r.latency_p50_us << ","
+        << r.latency_p99_us << "," << r.snapshot_hz << "," << r.skipped << "," << r.rtf_mean << "," << r.rtf_min << "," << ceiling_ks << "\n";
+  // Bars: delivered samples/s per case, against the ddsperf ceiling.
+  std::ostringstream os;
+  const double W = 600, H = 340, L = 70, B = 60;
+  const double ymax = std::max(ceiling_ks * 1000, 1.0) * 1.1;
+  auto Y = [&](double v) { return H - B - (H - B - 20) * v / ymax; };
+  os << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << W << "\" height=\"" << H << "\" font-family=\"sans-serif\" font-size=\"11\">\n"
+     << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
+  for (int k = 0; k <= 5; ++k) {
+    const double v = ymax * k / 5;
+    os << "<line x1=\"" << L << "\" x2=\"" << W - 20 << "\" y1=\"" << Y(v) << "\" y2=\"" << Y(v) << "\" stroke=\"#eee\"/><text x=\"" << L - 6 << "\" y=\""
+       << Y(v) + 4 << "\" text-anchor=\"end\">" << std::lround(v / 1000) << "k</text>\n";
+  }
+  os << "<line x1=\"" << L << "\" x2=\"" << W - 20 << "\" y1=\"" << Y(ceiling_ks * 1000) << "\" y2=\"" << Y(ceiling_ks * 1000)
+     << "\" stroke=\"#d62728\" stroke-dasharray=\"5,3\"/><text x=\"" << W - 24 << "\" y=\"" << Y(ceiling_ks * 1000) - 4
+     << "\" text-anchor=\"end\" fill=\"#d62728\">ddsperf ceiling, reliable 64 B</text>\n";
+  const double bw = (W - L - 40) / static_cast<double>(std::max<std::size_t>(results.size(), 1));
+  for (std::size_t k = 0; k < results.size(); ++k) {
+    const CaseResult& r = results[k];
+    const double x = L + 10 + static_cast<double>(k) * bw;
+    os << "<rect x=\"" << x << "\" y=\"" << Y(r.samples_per_s) << "\" width=\"" << bw * 0.7 << "\" height=\"" << H - B - Y(r.samples_per_s)
+       << "\" fill=\"#1f77b4\"/><text x=\"" << x + bw * 0.35 << "\" y=\"" << H - B + 14 << "\" text-anchor=\"middle\">" << r.drones << " x "
+       << r.subscribers << " sub</text><text x=\"" << x + bw * 0.35 << "\" y=\"" << H - B + 28 << "\" text-anchor=\"middle\">loss "
+       << std::round(r.loss * 1e4) / 100.0 << " %, x" << std::round(r.rtf_mean * 100) / 100.0 << "</text>\n";
+  }
+  os << "<text x=\"" << W / 2 << "\" y=\"" << H - 10 << "\" text-anchor=\"middle\">DroneState samples/s delivered (all subscribers), at " << rate
+     << " Hz, sim at real time</text>\n</svg>\n";
+  std::ofstream(out_dir + "/dds.svg") << os.str();
+  std::printf("wrote %s/{dds.csv,dds.svg}\n", out_dir.c_str());
+  return 0;
+}

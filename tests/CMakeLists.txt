@@ -23,9 +23,18 @@ gtest_discover_tests(movingai_maps_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS m
 add_test(NAME cli.bad_inputs COMMAND ${CMAKE_COMMAND} -DPLAN=$<TARGET_FILE:autodrone-plan>
          -DSRC=${PROJECT_SOURCE_DIR} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/plan_cli_test.cmake)
 
-# Dependency direction: the planner includes no Box2D and no DDS.
+# Dependency direction (DEVELOPERS.md), checked on the sources.
 add_test(NAME layering.planner_is_eigen_only COMMAND ${CMAKE_COMMAND} -DDIR=${PROJECT_SOURCE_DIR}/planner
-         -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/layering_test.cmake)
+         "-DFORBID=(#include.*(box2d|dds/|dds\\.h))|box2d|CycloneDDS" "-DWHAT=Box2D or DDS" -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/layering_test.cmake)
+add_test(NAME layering.sim_has_no_dds COMMAND ${CMAKE_COMMAND} -DDIR=${PROJECT_SOURCE_DIR}/sim
+         "-DFORBID=(#include.*(dds/|dds\\.h|autodrone/dds))|CycloneDDS|autodrone::idl" "-DWHAT=DDS" -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/layering_test.cmake)
+add_test(NAME layering.sim_public_headers_have_no_box2d COMMAND ${CMAKE_COMMAND} -DDIR=${PROJECT_SOURCE_DIR}/sim/include
+         "-DFORBID=box2d|b2[A-Z]" "-DWHAT=Box2D types" -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/layering_test.cmake)
+foreach(layer idl clients)
+  add_test(NAME layering.${layer}_has_no_simulation COMMAND ${CMAKE_COMMAND} -DDIR=${PROJECT_SOURCE_DIR}/${layer}
+           "-DFORBID=#include.*(box2d|autodrone/sim/|autodrone/planner/)|autodrone::sim|autodrone::planner|box2d" "-DWHAT=the simulation or Box2D"
+           -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/layering_test.cmake)
+endforeach()
 
 # The benchmark program stays runnable (figures are read from the full run, not asserted).
 if(AUTODRONE_BUILD_BENCH)
@@ -63,7 +72,7 @@ add_executable(ros2_subscriber dds/ros2_subscriber.c)
 target_link_libraries(ros2_subscriber PRIVATE ros2_reference_types CycloneDDS::ddsc m)
 set(dds_domain 40)
 foreach(t stream order control bad_requests robustness record_replay ros2)
-  add_test(NAME dds.${t} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/dds/${t}_test.sh ${PROJECT_SOURCE_DIR}/build/bin ${dds_domain}
+  add_test(NAME dds.${t} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/dds/${t}_test.sh $<TARGET_FILE_DIR:autodrone-server> ${dds_domain}
            ${CMAKE_CURRENT_BINARY_DIR}/dds-${t} $<TARGET_FILE:ros2_subscriber>)
   set_tests_properties(dds.${t} PROPERTIES LABELS dds TIMEOUT 180
                        ENVIRONMENT "CYCLONEDDS_URI=file://${PROJECT_SOURCE_DIR}/idl/cyclonedds.xml")
@@ -71,5 +80,5 @@ foreach(t stream order control bad_requests robustness record_replay ros2)
 endforeach()
 # Without CYCLONEDDS_URI the programs use the compiled-in loopback configuration.
 add_test(NAME dds.default_config COMMAND ${CMAKE_COMMAND} -E env --unset=CYCLONEDDS_URI
-         bash ${CMAKE_CURRENT_SOURCE_DIR}/dds/default_config_test.sh ${PROJECT_SOURCE_DIR}/build/bin ${dds_domain} ${CMAKE_CURRENT_BINARY_DIR}/dds-default)
+         bash ${CMAKE_CURRENT_SOURCE_DIR}/dds/default_config_test.sh $<TARGET_FILE_DIR:autodrone-server> ${dds_domain} ${CMAKE_CURRENT_BINARY_DIR}/dds-default)
 set_tests_properties(dds.default_config PROPERTIES LABELS dds TIMEOUT 60)

@@ -37,8 +37,9 @@ case "$cmd" in
     install_missing
     build dev
     mkdir -p build/out
-    echo "== the default scenario: scenarios/delivery/small-city.yaml (report and events in build/out/)"
-    build/bin/autodrone-server --scenario scenarios/delivery/small-city.yaml --no-dds --fast --until-done \
+    echo "== the default scenario, streamed over DDS on loopback (domain 0): scenarios/delivery/small-city.yaml"
+    echo "   (report and events in build/out/; to watch one live: build/bin/autodrone-server --scenario scenarios/delivery/small-city.yaml --speed 10 & build/bin/autodrone-top)"
+    build/bin/autodrone-server --scenario scenarios/delivery/small-city.yaml --fast --until-done \
       --report build/out/small-city.report.json --events build/out/small-city.events.jsonl
     echo "== the planner on the paper's Fig. 3(a) layout (SVG: build/out/fig3a.svg)"
     build/bin/autodrone-plan --map scenarios/maps/paper/fig3a.txt --cell-size 3 --from 0,0 --to 18,12 \
@@ -52,14 +53,16 @@ case "$cmd" in
     if [ "${AUTODRONE_SKIP_ASAN:-0}" != 1 ]; then
       build asan
       echo "== tests under ASan + UBSan"
-      (cd build/asan && ctest --output-on-failure -j "$(nproc)" --timeout 1800 -L 'planner|sim')
+      (cd build/asan && ctest --output-on-failure -j "$(nproc)" --timeout 1800 -L 'planner|sim|dds')
     fi
     ;;
   bench)
     install_missing
     build dev
     mkdir -p build/bench
-    build/bin/autodrone-bench-planner --out build/bench "${@:2}"
+    build/bin/autodrone-bench-planner --out build/bench
+    build/bin/autodrone-bench-sim --out build/bench
+    build/bin/autodrone-bench-dds --out build/bench
     ;;
   *)
     echo "usage: tools/autodrone.sh run|test|bench" >&2

@@ -1,9 +1,13 @@
-# Fails if any planner source includes Box2D or Cyclone DDS headers.
-file(GLOB_RECURSE files ${DIR}/*.hpp ${DIR}/*.cpp ${DIR}/*.inl ${DIR}/CMakeLists.txt)
+# Fails if a source folder includes what its layer may not (DEVELOPERS.md):
+#   -DDIR=folder -DFORBID=regex -DWHAT="description"
+# planner: no Box2D, no DDS; sim: no DDS; idl and clients: no simulation, no Box2D.
+file(GLOB_RECURSE files ${DIR}/*.hpp ${DIR}/*.cpp ${DIR}/*.inl ${DIR}/*.c ${DIR}/*.h ${DIR}/CMakeLists.txt)
+set(checked 0)
 foreach(f ${files})
-  file(STRINGS ${f} lines REGEX "(#include.*(box2d|dds/|dds\\.h))|box2d|CycloneDDS")
+  file(STRINGS ${f} lines REGEX "${FORBID}")
   if(lines)
-    message(FATAL_ERROR "${f} depends on Box2D or DDS: ${lines}")
+    message(FATAL_ERROR "${f} depends on ${WHAT}: ${lines}")
   endif()
+  math(EXPR checked "${checked} + 1")
 endforeach()
-message(STATUS "planner: Eigen only (${CMAKE_ARGC} checked)")
+message(STATUS "${DIR}: no ${WHAT} (${checked} files checked)")

@@ -36,6 +36,18 @@ rejects "at least 3 points"         ctl add-obstacle 1,1 2,2
 rejects "height_m must be"          ctl add-obstacle 20,20 30,20 30,30 --height -5
 rejects "not finite"                ctl add-obstacle 20,20 nan,20 30,30
 rejects "covers no cell"            ctl add-obstacle 200,200 210,200 210,210
+# A sample no client program would send (an empty client id), written raw
+# through the replayer: rejected with its reason, on the Reply topic.
+echo_topic reply --timeout 20 >"$WORK/replies.jsonl" &
+PIDS+=($!)
+sleep 0.5
+printf '%s\n' '{"autodrone_recording":1}' \
+  '{"t":0,"topic":"autodrone/order_request","sample":{"client_id":"","request_id":7,"order_id":"raw","x":30.0,"y":30.0,"payload_kg":0.5,"deadline_s":-1.0,"priority":0}}' \
+  '{"t":0,"topic":"autodrone/command_request","sample":{"client_id":"","request_id":8,"command":"pause","steps":0,"value":0.0,"polygon":[],"height_m":0.0}}' \
+  >"$WORK/raw.jsonl"
+"$BIN/autodrone-replay" "$WORK/raw.jsonl" --domain "$DOMAIN" --requests >/dev/null 2>&1 || fail "could not write the raw samples"
+wait_until 10 test "$(grep -c '"reason":"client_id is empty"' "$WORK/replies.jsonl")" -ge 2 || fail "raw samples without a client id were not rejected: $(cat "$WORK/replies.jsonl")"
+[ "$(status_field paused)" = false ] || fail "a rejected pause paused the server"
 # A usage error never reaches the server: exit 2.
 rc=0; "$BIN/autodrone-order" --domain "$DOMAIN" --to 3 >/dev/null 2>&1 || rc=$?
 [ $rc -eq 2 ] || fail "a malformed --to exited $rc, expected 2"

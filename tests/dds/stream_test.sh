@@ -33,6 +33,8 @@ ctl pause >/dev/null
 echo_topic status --count 1 --timeout 3 | grep -q '"paused":true' || fail "a late joiner got no Status"
 ms=$(( ($(date +%s%N) - start) / 1000000 ))
 echo "late joiner: World, Plan, Status in $ms ms (three processes)"
+"$BIN/autodrone-top" --domain "$DOMAIN" --iterations 2 >"$WORK/top.txt" || fail "autodrone-top saw no Status"
+grep -q "fleet 3:" "$WORK/top.txt" && grep -q "PAUSED" "$WORK/top.txt" || fail "autodrone-top shows no fleet: $(cat "$WORK/top.txt")"
 server_alive || fail "server died"
 ctl stop >/dev/null
 wait "$SERVER"

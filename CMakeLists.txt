@@ -39,6 +39,7 @@ add_subdirectory(idl)
 add_subdirectory(server)
 add_subdirectory(clients)
 add_subdirectory(apps)
+add_subdirectory(tools)
 
 if(AUTODRONE_BUILD_TESTS)
   enable_testing()

@@ -72,7 +72,7 @@ Participant::Participant(dds_domainid_t domain, std::string_view extra_config) {
       // A configuration is a comma-separated list of files and XML fragments,
       // later ones overriding earlier ones.
       std::string config = have_uri ? std::string(uri) : std::string(loopback_config());
-      if (!extra_config.empty()) config += "," + std::string(extra_config);
+      if (!extra_config.empty()) config.append(",").append(extra_config);
       domain_ = Entity(check(dds_create_domain(domain, config.c_str()), "dds_create_domain " + std::to_string(domain)));
       domains_created.insert(domain);
     }

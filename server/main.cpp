@@ -7,6 +7,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include <sys/resource.h>
 #include <unistd.h>
 
 #include <atomic>
@@ -16,6 +17,7 @@
 #include <deque>
 #include <fstream>
 #include <iostream>
+#include <limits>
 #include <optional>
 #include <thread>
 
@@ -226,7 +228,12 @@ int main(int argc, char** argv) {
     }
   }
   const sim::Metrics m = world.metrics();
-  const auto failed = sim::check_expectations(def.expect, m);
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  sim::RunFigures figures{wall > 0 ? m.sim_time / wall : 0.0, static_cast<double>(usage.ru_maxrss) / 1024.0};
+  // The real-time factor is a condition on fast-time runs only: a paced run is as fast as it was asked to be.
+  if (run.speed > 0) figures.real_time_factor = std::numeric_limits<double>::infinity();
+  const auto failed = sim::check_expectations(def.expect, m, &figures);
   const nlohmann::json report = server::make_report(world, wall, failed);
   if (!report_path.empty()) {
     std::ofstream out(report_path);

@@ -17,6 +17,9 @@ nlohmann::json make_report(const sim::World& world, double wall_s, const std::ve
   for (const sim::JourneyMetrics& j : m.journeys)
     journeys.push_back({{"drone", j.drone}, {"order", j.order}, {"outbound", j.outbound}, {"stops", j.stops}, {"replans", j.replans},
                         {"flown_m", j.flown_m}, {"optimum_m", j.optimum_m}, {"greedy_ratio", j.greedy_ratio}});
+  nlohmann::json layers = nlohmann::json::array();
+  for (std::size_t k = 0; k < m.layer_choices.size(); ++k)
+    layers.push_back({{"altitude_m", world.scenario().layers[k]}, {"legs", m.layer_choices[k]}});
   return {
       {"scenario", world.scenario().name},
       {"sim_time_s", m.sim_time},
@@ -36,6 +39,7 @@ nlohmann::json make_report(const sim::World& world, double wall_s, const std::ve
       {"greedy_ratio_mean", m.greedy_ratio_mean},
       {"greedy_ratio_max", m.greedy_ratio_max},
       {"replans_by_reason", m.replans_by_reason},
+      {"layer_choices", layers},
       {"planner", {{"calls", m.planner_calls}, {"us_p50", m.planner_us_p50}, {"us_p99", m.planner_us_p99}}},
       {"expect_failed", failed},
       {"per_order", orders},

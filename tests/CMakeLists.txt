@@ -47,14 +47,31 @@ target_link_libraries(sim_tests PRIVATE autodrone::sim GTest::gtest_main autodro
 target_compile_definitions(sim_tests PRIVATE AUTODRONE_MAPS_DIR="${PROJECT_SOURCE_DIR}/scenarios/maps")
 gtest_discover_tests(sim_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS sim)
 
-# Every shipped delivery scenario runs headless and must meet its expect: block.
-file(GLOB delivery_scenarios ${PROJECT_SOURCE_DIR}/scenarios/delivery/*.yaml)
-foreach(s ${delivery_scenarios})
+# Every shipped scenario runs headless in fast time and must meet its expect:
+# block; a summary table of their reports follows them.
+file(GLOB shipped_scenarios ${PROJECT_SOURCE_DIR}/scenarios/*/*.yaml)
+foreach(s ${shipped_scenarios})
   get_filename_component(name ${s} NAME_WE)
-  add_test(NAME scenario.${name} COMMAND autodrone-server --scenario ${s} --no-dds --fast --until-done --quiet
-           --report ${CMAKE_CURRENT_BINARY_DIR}/scenario-${name}.json --events ${CMAKE_CURRENT_BINARY_DIR}/scenario-${name}.jsonl)
-  set_tests_properties(scenario.${name} PROPERTIES LABELS scenario TIMEOUT 600)
+  get_filename_component(dir ${s} DIRECTORY)
+  get_filename_component(group ${dir} NAME)
+  add_test(NAME scenario.${group}.${name} COMMAND autodrone-server --scenario ${s} --no-dds --fast --until-done --quiet
+           --report ${CMAKE_CURRENT_BINARY_DIR}/scenario-${group}-${name}.json --events ${CMAKE_CURRENT_BINARY_DIR}/scenario-${group}-${name}.jsonl)
+  set(labels scenario)
+  if(group STREQUAL "paper" OR name STREQUAL "small-city")
+    list(APPEND labels small)  # also run under ASan + UBSan
+  endif()
+  set_tests_properties(scenario.${group}.${name} PROPERTIES LABELS "${labels}" TIMEOUT 900 FIXTURES_SETUP scenario_reports)
 endforeach()
+add_test(NAME scenario.summary COMMAND ${CMAKE_COMMAND} -DREPORTS=${CMAKE_CURRENT_BINARY_DIR}
+         -DOUT=${CMAKE_CURRENT_BINARY_DIR}/scenario-summary.md -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/scenario_summary.cmake)
+set_tests_properties(scenario.summary PROPERTIES LABELS scenario FIXTURES_REQUIRED scenario_reports)
+
+# Determinism: the same scenario twice gives the same event log, and a small
+# scenario's event-log hash is pinned (change it only deliberately).
+add_test(NAME scenario.determinism COMMAND ${CMAKE_COMMAND} -DSERVER=$<TARGET_FILE:autodrone-server>
+         -DSCENARIO=${PROJECT_SOURCE_DIR}/scenarios/delivery/small-city.yaml -DWORK=${CMAKE_CURRENT_BINARY_DIR}/determinism
+         -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/determinism_test.cmake)
+set_tests_properties(scenario.determinism PROPERTIES LABELS "scenario;small" TIMEOUT 600)
 
 add_test(NAME cli.server_bad_inputs COMMAND ${CMAKE_COMMAND} -DSERVER=$<TARGET_FILE:autodrone-server>
          -DWORK=${CMAKE_CURRENT_BINARY_DIR}/server-cli -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/server_cli_test.cmake)
@@ -82,3 +99,9 @@ endforeach()
 add_test(NAME dds.default_config COMMAND ${CMAKE_COMMAND} -E env --unset=CYCLONEDDS_URI
          bash ${CMAKE_CURRENT_SOURCE_DIR}/dds/default_config_test.sh $<TARGET_FILE_DIR:autodrone-server> ${dds_domain} ${CMAKE_CURRENT_BINARY_DIR}/dds-default)
 set_tests_properties(dds.default_config PROPERTIES LABELS dds TIMEOUT 60)
+
+# scenarios/: the pinned outcomes beside the scenario files.
+add_executable(scenario_tests scenarios/paper_scenarios_test.cpp)
+target_link_libraries(scenario_tests PRIVATE autodrone::sim nlohmann_json::nlohmann_json GTest::gtest_main autodrone_warnings)
+target_compile_definitions(scenario_tests PRIVATE AUTODRONE_SCENARIOS_DIR="${PROJECT_SOURCE_DIR}/scenarios")
+gtest_discover_tests(scenario_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "scenario;small")

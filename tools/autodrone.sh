@@ -50,10 +50,12 @@ case "$cmd" in
     build ci
     echo "== tests"
     (cd build/ci && ctest --output-on-failure -j "$(nproc)" --timeout 900)
+    echo "== scenarios (build/ci/tests/scenario-summary.md)"
+    cat build/ci/tests/scenario-summary.md
     if [ "${AUTODRONE_SKIP_ASAN:-0}" != 1 ]; then
       build asan
       echo "== tests under ASan + UBSan"
-      (cd build/asan && ctest --output-on-failure -j "$(nproc)" --timeout 1800 -L 'planner|sim|dds')
+      (cd build/asan && ctest --output-on-failure -j "$(nproc)" --timeout 1800 -L 'planner|sim|dds|small')
     fi
     ;;
   bench)

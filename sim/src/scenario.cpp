@@ -344,7 +344,8 @@ ScenarioDef parse_scenario(const std::string& text, const std::string& source, c
 
   if (top.has("expect")) {
     const Field x = top["expect"];
-    x.expect_map({"all_delivered", "max_collisions", "max_separation_losses", "min_on_time_rate", "max_greedy_ratio", "min_delivered"});
+    x.expect_map({"all_delivered", "max_collisions", "max_separation_losses", "min_on_time_rate", "max_greedy_ratio", "min_delivered",
+                  "all_settled", "min_real_time_factor", "max_memory_mb"});
     ExpectDef& e = s.expect;
     e.all_delivered = x.has("all_delivered") && x["all_delivered"].boolean();
     if (x.has("max_collisions")) e.max_collisions = x["max_collisions"].integer(0, 1 << 30);
@@ -352,6 +353,9 @@ ScenarioDef parse_scenario(const std::string& text, const std::string& source, c
     if (x.has("min_on_time_rate")) e.min_on_time_rate = x["min_on_time_rate"].number(0, 1);
     if (x.has("max_greedy_ratio")) e.max_greedy_ratio = x["max_greedy_ratio"].number(1);
     if (x.has("min_delivered")) e.min_delivered = x["min_delivered"].integer(0, 1 << 30);
+    e.all_settled = x.has("all_settled") && x["all_settled"].boolean();
+    if (x.has("min_real_time_factor")) e.min_real_time_factor = x["min_real_time_factor"].number(0);
+    if (x.has("max_memory_mb")) e.max_memory_mb = x["max_memory_mb"].number(1);
   }
   return s;
 }

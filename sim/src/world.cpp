@@ -192,8 +192,13 @@ struct World::Impl {
   std::size_t next_timed = 0;
   int collisions = 0, separation_losses = 0, failures = 0;
   std::vector<std::pair<int, int>> separated;  // pairs currently too close, sorted
+  std::vector<int> layer_choices = std::vector<int>(sc.layers.size(), 0);
+  // Each base's pad is held by one drone at a time: from takeoff until it has
+  // left the pad's surroundings, and from its final approach until it lands.
+  std::vector<int> pad_owner = std::vector<int>(sc.bases.size(), -1);  // legs planned on each layer
   std::multimap<double, std::size_t> unreleased;  // (release time, order index)
   std::vector<Event> between_steps;  // events of calls made between steps
+  std::vector<std::pair<planner::Polygon, std::string>> deferred;  // obstacles waiting for drones to move on
   std::vector<double> planner_us;
   double plan_clock_us = 0;  // all planner wall time so far
   std::vector<planner::Polygon> static_rects;  // the merged rectangles of build_statics
@@ -403,6 +408,23 @@ struct World::Impl {
     return !truth.blocked(x, y);
   }
 
+  // p is at least r metres from every blocked cell and from the map's edge.
+  bool clear_of_obstacles(const Vec2& p, double r) const {
+    if (p.x() < r || p.y() < r || p.x() > truth.width_m() - r || p.y() > truth.height_m() - r) return false;
+    const double c = truth.cell_size();
+    const int x0 = static_cast<int>(std::floor((p.x() - r) / c)), x1 = static_cast<int>(std::floor((p.x() + r) / c));
+    const int y0 = static_cast<int>(std::floor((p.y() - r) / c)), y1 = static_cast<int>(std::floor((p.y() + r) / c));
+    for (int y = y0; y <= y1; ++y)
+      for (int x = x0; x <= x1; ++x) {
+        if (!truth.blocked(x, y)) continue;
+        const double dx = std::max({x * c - p.x(), 0.0, p.x() - (x + 1) * c}), dy = std::max({y * c - p.y(), 0.0, p.y() - (y + 1) * c});
+        if (dx * dx + dy * dy < r * r) return false;
+      }
+    return true;
+  }
+
+  // Destinations are uniform over the points a drone can hover over: free,
+  // and at least its radius plus the clearance from every obstacle.
   void generate_orders() {
     const OrderStreamDef& g = sc.order_stream;
     double t = g.start;
@@ -411,7 +433,8 @@ struct World::Impl {
       Vec2 dest;
       for (int tries = 0; tries < 1000; ++tries) {
         dest = {rng.uniform() * truth.width_m(), rng.uniform() * truth.height_m()};
-        if (ground_free(dest)) break;
+        // One planning cell more than the clearance: planning inflates whole cells.
+        if (ground_free(dest) && clear_of_obstacles(dest, sc.drone.radius + sc.clearance + truth.cell_size() / refine)) break;
       }
       OrderDef o;
       char id[32];
@@ -478,6 +501,7 @@ struct World::Impl {
       const planner::PlanResult r = top.plan(b.position, o.destination);
       planner_us.push_back(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count());
       if (r.found()) { reachable = true; break; }
+      if (r.status == planner::Status::invalid_endpoint) return "no drone can hover there: " + r.reason;
     }
     if (!in_range) return "beyond every drone's range from its base";
     if (!reachable) return "unreachable from every base in range";
@@ -506,6 +530,21 @@ struct World::Impl {
         o.m.reason = *why;
         emit(EventType::order_rejected, -1, o.def.id, *why, o.def.destination);
       }
+    }
+  }
+
+  // The surroundings of a pad: a drone arriving there waits for the pad.
+  double pad_hold_radius() const { return 4 * (sc.drone.radius + sc.clearance) + sc.drone.radius + 2.0; }
+  // Frees pads whose holder has landed, gone, or failed.
+  void update_pads() {
+    for (std::size_t b = 0; b < pad_owner.size(); ++b) {
+      const int o = pad_owner[b];
+      if (o < 0) continue;
+      const Drone& d = drones[static_cast<std::size_t>(o)];
+      const Phase ph = d.view.phase;
+      const bool vertical = ph == Phase::takeoff || ph == Phase::land;
+      const bool near_pad = d.body->IsEnabled() && (d.view.position - sc.bases[b].position).norm() < pad_hold_radius();
+      if (!(vertical || near_pad)) pad_owner[b] = -1;
     }
   }
 
@@ -544,7 +583,7 @@ struct World::Impl {
       for (int id : idle) {
         Drone& d = drones[static_cast<std::size_t>(id)];
         if (d.view.phase != Phase::idle && d.view.phase != Phase::charging) continue;  // taken by an earlier order
-        if (pad_busy[static_cast<std::size_t>(d.view.base)]) continue;
+        if (pad_busy[static_cast<std::size_t>(d.view.base)] || pad_owner[static_cast<std::size_t>(d.view.base)] >= 0) continue;
         const double dist = (o.def.destination - d.view.position).norm();
         const double need = round_trip_wh(dist, o.def.payload) + sc.drone.reserve * sc.drone.battery_wh;
         if (d.view.battery_wh < need) continue;
@@ -568,6 +607,7 @@ struct World::Impl {
       o.takeoff_time = now;
       start_phase(d, Phase::takeoff, sc.layers[0] / sc.drone.climb_rate);
       pad_busy[static_cast<std::size_t>(d.view.base)] = 1;
+      pad_owner[static_cast<std::size_t>(d.view.base)] = d.view.id;
       emit(EventType::takeoff, d.view.id, o.def.id, "", d.view.position);
     }
   }
@@ -1000,6 +1040,7 @@ struct World::Impl {
       legs = plan_in_window(d, w, final_leg, why2);
       if (!legs) { fail(d, why.empty() ? why2 : why); return; }
     }
+    ++layer_choices[static_cast<std::size_t>(layer)];
     if (layer != d.layer || d.view.altitude != sc.layers[static_cast<std::size_t>(layer)]) {
       char buf[64];
       std::snprintf(buf, sizeof buf, "%.1f m -> %.1f m", d.view.altitude, sc.layers[static_cast<std::size_t>(layer)]);
@@ -1102,6 +1143,18 @@ struct World::Impl {
   void fly(Drone& d) {
     const b2Vec2 bp = d.body->GetPosition();
     const Vec2 pos(bp.x, bp.y);
+    if (!d.outbound) {
+      // Coming home (a stop near the base included): take the pad, or hover
+      // outside its surroundings until it is free.
+      const auto b = static_cast<std::size_t>(d.view.base);
+      if ((pos - sc.bases[b].position).norm() < pad_hold_radius()) {
+        if (pad_owner[b] < 0) pad_owner[b] = d.view.id;
+        if (pad_owner[b] != d.view.id) {
+          d.body->SetLinearVelocity(b2Vec2(0, 0));
+          return;
+        }
+      }
+    }
     const Vec2 wp = d.legs[d.leg];
     const Vec2 to = wp - pos;
     const double dist = to.norm();
@@ -1246,7 +1299,39 @@ struct World::Impl {
   }
 
   // Blocks (add) or frees the cells under the polygon's hull in the true world.
+  // An obstacle never appears on top of a flying drone: an addition that
+  // would cover one (with its clearance, below the obstacle's height) waits
+  // until the drones have moved on, and is applied then.
+  bool area_has_drone(const planner::Polygon& area) const {
+    const std::vector<planner::Cell> cells = truth.cells_under_hull(area.points);
+    if (cells.empty()) return false;
+    int x0 = cells[0].x, x1 = x0, y0 = cells[0].y, y1 = y0;
+    for (const planner::Cell& c : cells) { x0 = std::min(x0, c.x); x1 = std::max(x1, c.x); y0 = std::min(y0, c.y); y1 = std::max(y1, c.y); }
+    const double p = truth.cell_size(), m = sc.drone.radius + sc.clearance;
+    for (const Drone& d : drones) {
+      if (!d.body->IsEnabled() || d.view.altitude >= area.height_m) continue;
+      const Vec2 q = d.view.position;
+      if (q.x() < x0 * p - m || q.x() > (x1 + 1) * p + m || q.y() < y0 * p - m || q.y() > (y1 + 1) * p + m) continue;
+      for (const planner::Cell& c : cells) {
+        const double dx = std::max({c.x * p - q.x(), 0.0, q.x() - (c.x + 1) * p}), dy = std::max({c.y * p - q.y(), 0.0, q.y() - (c.y + 1) * p});
+        if (dx * dx + dy * dy < m * m) return true;
+      }
+    }
+    return false;
+  }
+  void apply_deferred_additions() {
+    for (std::size_t k = 0; k < deferred.size();) {
+      if (area_has_drone(deferred[k].first)) { ++k; continue; }
+      const auto [area, by] = deferred[k];
+      deferred.erase(deferred.begin() + static_cast<std::ptrdiff_t>(k));
+      change_area(area, true, by);
+    }
+  }
   void change_area(const planner::Polygon& area, bool add, const std::string& by) {
+    if (add && area_has_drone(area)) {
+      deferred.emplace_back(area, by);
+      return;
+    }
     for (const planner::Cell& c : truth.cells_under_hull(area.points)) truth.set(c.x, c.y, add, area.height_m);
     build_statics();
     global.clear();
@@ -1318,8 +1403,10 @@ struct World::Impl {
     // Events of changes made between steps (change_area) open this step's list.
     events.swap(between_steps);
     apply_timed_events();
+    apply_deferred_additions();
     rebuild_hash();
     release_orders();
+    update_pads();
     // The dispatcher runs once a simulated second: an order waits at most 1 s.
     if (step_count % static_cast<std::uint64_t>(std::max(1.0, std::round(sc.step_hz))) == 0) dispatch();
     move_obstacles();
@@ -1468,6 +1555,7 @@ Metrics World::metrics() const {
   const Impl& w = *impl_;
   Metrics m;
   m.sim_time = w.now;
+  m.layer_choices = w.layer_choices;
   m.steps = w.step_count;
   m.collisions = w.collisions;
   m.separation_losses = w.separation_losses;
@@ -1503,9 +1591,21 @@ Metrics World::metrics() const {
   return m;
 }
 
-std::vector<std::string> check_expectations(const ExpectDef& e, const Metrics& m) {
+std::vector<std::string> check_expectations(const ExpectDef& e, const Metrics& m, const RunFigures* run) {
   std::vector<std::string> failed;
   char buf[160];
+  if (e.all_settled && m.delivered + m.rejected != m.orders) {
+    std::snprintf(buf, sizeof buf, "all_settled: %d of %d orders neither delivered nor rejected", m.orders - m.delivered - m.rejected, m.orders);
+    failed.push_back(buf);
+  }
+  if (run && e.min_real_time_factor && run->real_time_factor < *e.min_real_time_factor) {
+    std::snprintf(buf, sizeof buf, "min_real_time_factor: %.1f < %.1f", run->real_time_factor, *e.min_real_time_factor);
+    failed.push_back(buf);
+  }
+  if (run && e.max_memory_mb && run->peak_memory_mb > *e.max_memory_mb) {
+    std::snprintf(buf, sizeof buf, "max_memory_mb: peak %.0f MB > %.0f MB", run->peak_memory_mb, *e.max_memory_mb);
+    failed.push_back(buf);
+  }
   if (e.all_delivered && (m.delivered != m.orders)) {
     std::snprintf(buf, sizeof buf, "all_delivered: %d of %d orders delivered", m.delivered, m.orders);
     failed.push_back(buf);

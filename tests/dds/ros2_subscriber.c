@@ -14,15 +14,22 @@
 
 #define CHECK(x) do { dds_return_t rc_ = (x); if (rc_ < 0) { fprintf(stderr, "%s: %s\n", #x, dds_strretcode(rc_)); exit(1); } } while (0)
 
-static int take_one(dds_entity_t reader, void **sample, dds_sample_info_t *info, dds_entity_t ws) {
-  for (int tries = 0; tries < 100; tries++) {
+/* Waits up to 10 s for one valid sample on `reader` (its own waitset, so
+ * data on the other readers does not wake it). */
+static int take_one(dds_entity_t participant, dds_entity_t reader, void **sample, dds_sample_info_t *info) {
+  dds_entity_t ws = dds_create_waitset(participant);
+  CHECK(ws);
+  CHECK(dds_waitset_attach(ws, dds_create_readcondition(reader, DDS_ANY_STATE), 0));
+  int got = 0;
+  for (int tries = 0; tries < 100 && !got; tries++) {
+    CHECK(dds_waitset_wait(ws, NULL, 0, DDS_MSECS(100)));
     dds_return_t n = dds_take(reader, sample, info, 1, 1);
     CHECK(n);
-    if (n == 1 && info->valid_data) return 1;
-    if (n == 1) CHECK(dds_return_loan(reader, sample, 1));
-    CHECK(dds_waitset_wait(ws, NULL, 0, DDS_MSECS(100)));
+    if (n == 1 && info->valid_data) got = 1;
+    else if (n == 1) CHECK(dds_return_loan(reader, sample, 1));
   }
-  return 0;
+  CHECK(dds_delete(ws));
+  return got;
 }
 
 int main(int argc, char **argv) {
@@ -47,15 +54,10 @@ int main(int argc, char **argv) {
   dds_entity_t rposes = dds_create_reader(p, tposes, sensor, NULL);
   dds_entity_t rclock = dds_create_reader(p, tclock, sensor, NULL);
   CHECK(rmap); CHECK(rposes); CHECK(rclock);
-  dds_entity_t ws = dds_create_waitset(p);
-  CHECK(ws);
-  CHECK(dds_waitset_attach(ws, dds_create_readcondition(rmap, DDS_ANY_STATE), 0));
-  CHECK(dds_waitset_attach(ws, dds_create_readcondition(rposes, DDS_ANY_STATE), 1));
-  CHECK(dds_waitset_attach(ws, dds_create_readcondition(rclock, DDS_ANY_STATE), 2));
   int ok = 1;
   void *s = NULL;
   dds_sample_info_t info;
-  if (!take_one(rmap, &s, &info, ws)) { fprintf(stderr, "no rt/map\n"); return 1; }
+  if (!take_one(p, rmap, &s, &info)) { fprintf(stderr, "no rt/map\n"); return 1; }
   const nav_msgs_msg_dds__OccupancyGrid_ *m = s;
   uint32_t occupied = 0, bad = 0;
   for (uint32_t i = 0; i < m->data._length; i++) {
@@ -68,7 +70,7 @@ int main(int argc, char **argv) {
   if (m->info.origin.orientation.w != 1.0) ok = 0;
   CHECK(dds_return_loan(rmap, &s, 1));
   s = NULL;
-  if (!take_one(rposes, &s, &info, ws)) { fprintf(stderr, "no rt/drones/poses\n"); return 1; }
+  if (!take_one(p, rposes, &s, &info)) { fprintf(stderr, "no rt/drones/poses\n"); return 1; }
   const geometry_msgs_msg_dds__PoseArray_ *pa = s;
   printf("rt/drones/poses: %u poses, frame '%s'\n", pa->poses._length, pa->header.frame_id);
   if (pa->poses._length != drones || strcmp(pa->header.frame_id, "map") != 0) ok = 0;
@@ -78,7 +80,7 @@ int main(int argc, char **argv) {
   }
   CHECK(dds_return_loan(rposes, &s, 1));
   s = NULL;
-  if (!take_one(rclock, &s, &info, ws)) { fprintf(stderr, "no rt/clock\n"); return 1; }
+  if (!take_one(p, rclock, &s, &info)) { fprintf(stderr, "no rt/clock\n"); return 1; }
   const rosgraph_msgs_msg_dds__Clock_ *c = s;
   printf("rt/clock: %d.%09u s\n", c->clock.sec, c->clock.nanosec);
   if (c->clock.nanosec >= 1000000000u) ok = 0;

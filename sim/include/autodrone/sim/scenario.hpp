@@ -89,6 +89,9 @@ struct ExpectDef {
   std::optional<double> min_on_time_rate;
   std::optional<double> max_greedy_ratio;
   std::optional<int> min_delivered;
+  bool all_settled = false;                   ///< every order delivered or rejected with a reason
+  std::optional<double> min_real_time_factor; ///< sim time / wall time of the whole run (a runner's figure)
+  std::optional<double> max_memory_mb;        ///< peak resident memory of the run (a runner's figure)
 };
 
 struct ScenarioDef {

@@ -109,7 +109,8 @@ struct Metrics {
   double utilisation = 0;      ///< fraction of drone time spent away from idle and charging
   double on_time_rate = 1;
   double greedy_ratio_mean = 0, greedy_ratio_max = 0;
-  std::map<std::string, int> replans_by_reason;  ///< "to stop", "to goal", "moving obstacle ahead", ...
+  std::map<std::string, int> replans_by_reason;
+  std::vector<int> layer_choices;  ///< legs planned on each layer (scenario order), as chosen at the stops  ///< "to stop", "to goal", "moving obstacle ahead", ...
   std::uint64_t planner_calls = 0;
   double planner_us_p50 = 0, planner_us_p99 = 0;  ///< wall-clock; not part of the event log
   std::vector<OrderMetrics> per_order;
@@ -167,7 +168,14 @@ class World {
   std::unique_ptr<Impl> impl_;
 };
 
-/// Checks the scenario's expect: block; returns the failed conditions (empty = all hold).
-std::vector<std::string> check_expectations(const ExpectDef& expect, const Metrics& m);
+/// What a runner measured of a whole run (wall-clock figures, not part of the simulation).
+struct RunFigures {
+  double real_time_factor = 0;  ///< sim time / wall time
+  double peak_memory_mb = 0;    ///< peak resident memory
+};
+
+/// Checks the scenario's expect: block; returns the failed conditions (empty =
+/// all hold). Conditions on the run's figures are checked only if `run` is given.
+std::vector<std::string> check_expectations(const ExpectDef& expect, const Metrics& m, const RunFigures* run = nullptr);
 
 }  // namespace autodrone::sim

@@ -1,0 +1,20 @@
+# A delivery world on the MovingAI benchmark map random20/random512-20-0.map (copied into scenarios/maps,
+# source in scenarios/maps/SOURCE.md), 3 m per cell (tools/make_scenarios.cpp).
+# Orders go to random free points: those no drone can reach (a pocket closed
+# off, a passage too narrow for the drone and its clearance, beyond the battery)
+# are rejected with their reason; every other one is delivered.
+name: map-random512-20-0
+seed: 3
+end_time: 10800
+world: {cell: 3}
+map:
+  movingai: ../maps/random20/random512-20-0.map
+bases:
+  - {name: base, position: [10.5, 4.5], drones: 3}
+drone: {cruise_speed: 10, acceleration: 3, battery_wh: 600, radius: 0.3}
+clearance: 0.3
+perception: {radius: 60, time: 2}
+layers: [30]
+memory: drone
+order_stream: {count: 10, rate_per_hour: 120, start: 0, payload: [0.2, 1.0]}
+expect: {all_settled: true, max_collisions: 0, max_separation_losses: 0}

@@ -37,10 +37,10 @@ case "$cmd" in
     install_missing
     build dev
     mkdir -p build/out
-    echo "== the default scenario, streamed over DDS on loopback (domain 0): scenarios/delivery/small-city.yaml"
-    echo "   (report and events in build/out/; to watch one live: build/bin/autodrone-server --scenario scenarios/delivery/small-city.yaml --speed 10 & build/bin/autodrone-top)"
-    build/bin/autodrone-server --scenario scenarios/delivery/small-city.yaml --fast --until-done \
-      --report build/out/small-city.report.json --events build/out/small-city.events.jsonl
+    echo "== the default scenario, streamed over DDS on loopback (domain 0): scenarios/delivery/city.yaml"
+    echo "   (report and events in build/out/; to watch it live: build/bin/autodrone-server --scenario scenarios/delivery/city.yaml --speed 20 & build/bin/autodrone-top)"
+    build/bin/autodrone-server --scenario scenarios/delivery/city.yaml --fast --until-done \
+      --report build/out/city.report.json --events build/out/city.events.jsonl
     echo "== the planner on the paper's Fig. 3(a) layout (SVG: build/out/fig3a.svg)"
     build/bin/autodrone-plan --map scenarios/maps/paper/fig3a.txt --cell-size 3 --from 0,0 --to 18,12 \
       --method paper --svg build/out/fig3a.svg

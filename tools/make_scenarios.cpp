@@ -79,8 +79,57 @@ void city() {
     << "  - {name: balloon-1, size: [12, 12], height: 200, route: [[300, 1000], [900, 1100], [700, 1500]], speed: 2, loop: true}\n"
     << "  - {name: balloon-2, size: [12, 12], height: 200, route: [[1300, 500], [1600, 900]], speed: 1.8}\n"
     << "order_stream: {count: 500, rate_per_hour: 250, start: 0, payload: [0.2, 2.0], deadline_after: 2700}\n"
-    << "expect: {all_settled: true, min_delivered: 480, max_collisions: 0, max_separation_losses: 0, min_on_time_rate: 0.9}\n";
-  std::ofstream("scenarios/delivery/city.yaml") << y.str();
+    ;
+  std::ofstream("scenarios/delivery/city.yaml")
+      << y.str() << "expect: {all_settled: true, min_delivered: 480, max_collisions: 0, max_separation_losses: 0, min_on_time_rate: 0.9}\n";
+  // The same city under timed failures: drones failing in flight, a base
+  // closing (its drones go home elsewhere) and opening again, areas closed.
+  std::string body = y.str();
+  body.replace(body.find("name: city"), 10, "name: stress-failures");
+  body.replace(body.find("end_time: 10800"), 15, "end_time: 14400");
+  body.replace(0, body.find("name:"),
+               "# Stress: the city (see delivery/city.yaml) under timed failures: three drones fail in\n"
+               "# flight, the south-east base closes for an hour (its drones in the air go home to the\n"
+               "# nearest open base; it launches nothing), and two areas are closed to all flights.\n"
+               "# Every order must be delivered or rejected with its reason, nobody hit. Losses of\n"
+               "# separation are counted but not yet asserted: one remains in this run (see README).\n");
+  // The same city with 200 slowly moving obstacles (cranes swinging over
+  // streets, balloons drifting) instead of five.
+  {
+    std::string m = y.str();
+    m.replace(m.find("name: city"), 10, "name: stress-movers-200");
+    m.replace(m.find("end_time: 10800"), 15, "end_time: 14400");
+    m.replace(0, m.find("name:"),
+              "# Stress: the city (see delivery/city.yaml) with 200 slowly moving obstacles: cranes\n"
+              "# swinging over the streets and balloons drifting, 0.5-2 m/s, 40-200 m tall.\n"
+              "# Every order must be delivered or rejected with its reason. Not yet held, and so not\n"
+              "# asserted: 0 collisions. Movers are predicted at constant velocity, and a few that\n"
+              "# turn round at the end of their route still hit a drone (see README).\n");
+    std::ostringstream movers;
+    movers << "moving_obstacles:\n";
+    Rng mr(909);
+    for (int k = 0; k < 200; ++k) {
+      // On a street line (the streets run between the 100 m blocks, every 120 m).
+      const bool along_x = k % 2 == 0;
+      const double line = 10 + 120 * static_cast<int>(mr.uni(0, 16.99)), a = mr.uni(50, 1900), len = mr.uni(20, 60);
+      const double x0 = along_x ? a : line, y0 = along_x ? line : a, x1 = along_x ? a + len : line, y1 = along_x ? line : a + len;
+      const bool balloon = k % 5 == 0;
+      movers << "  - {name: " << (balloon ? "balloon-" : "crane-") << k << ", size: [" << (balloon ? 8 : 4) << ", " << (balloon ? 8 : 4)
+             << "], height: " << num(balloon ? 200 : mr.uni(40, 110)) << ", route: [[" << num(x0) << ", " << num(y0) << "], [" << num(std::min(x1, 1995.0))
+             << ", " << num(std::min(y1, 1995.0)) << "]], speed: " << num(mr.uni(0.5, 2.0)) << "}\n";
+    }
+    const std::size_t from = m.find("moving_obstacles:"), to = m.find("order_stream:");
+    m.replace(from, to - from, movers.str());
+    std::ofstream("scenarios/stress/movers-200.yaml") << m << "expect: {all_settled: true, min_delivered: 450}\n";
+  }
+  std::ofstream("scenarios/stress/failures.yaml")
+      << body << "events:\n"
+      << "  - {time: 900, fail_drone: 3}\n  - {time: 1500, fail_drone: 20}\n  - {time: 2400, fail_drone: 41}\n"
+      << "  - {time: 1800, close_base: southeast}\n  - {time: 5400, open_base: southeast}\n"
+      << "  - {time: 1200, add_obstacle: {box: [600, 600, 840, 840], height: 1000}}\n"
+      << "  - {time: 3600, remove_obstacle: {box: [600, 600, 840, 840]}}\n"
+      << "  - {time: 2000, add_obstacle: {box: [1300, 1100, 1420, 1500], height: 1000}}\n"
+      << "expect: {all_settled: true, min_delivered: 450, max_collisions: 0}\n";
   std::printf("city: %d buildings\n", buildings);
 }
 

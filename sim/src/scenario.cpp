@@ -328,7 +328,7 @@ ScenarioDef parse_scenario(const std::string& text, const std::string& source, c
     ev.expect_seq();
     for (std::size_t i = 0; i < ev.size(); ++i) {
       const Field f = ev.at(i);
-      f.expect_map({"time", "add_obstacle", "remove_obstacle", "add_order", "fail_drone"});
+      f.expect_map({"time", "add_obstacle", "remove_obstacle", "add_order", "fail_drone", "close_base", "open_base"});
       TimedEventDef e;
       if (!f.has("time")) f.fail("needs time (s)");
       e.time = f["time"].number(0);
@@ -337,7 +337,17 @@ ScenarioDef parse_scenario(const std::string& text, const std::string& source, c
       if (f.has("remove_obstacle")) { e.kind = TimedEventKind::remove_obstacle; e.polygon = read_polygon(f["remove_obstacle"]); ++kinds; }
       if (f.has("add_order")) { e.kind = TimedEventKind::add_order; e.order = add_order(f["add_order"], read_order(f["add_order"], s.map)); ++kinds; }
       if (f.has("fail_drone")) { e.kind = TimedEventKind::fail_drone; e.drone = f["fail_drone"].integer(0, 10000000); ++kinds; }
-      if (kinds != 1) f.fail("needs exactly one of add_obstacle, remove_obstacle, add_order, fail_drone");
+      for (const char* key : {"close_base", "open_base"}) {
+        if (!f.has(key)) continue;
+        e.kind = std::string(key) == "close_base" ? TimedEventKind::close_base : TimedEventKind::open_base;
+        const std::string name = f[key].text();
+        e.base = -1;
+        for (std::size_t b = 0; b < s.bases.size(); ++b)
+          if (s.bases[b].name == name) e.base = static_cast<int>(b);
+        if (e.base < 0) f[key].fail("no base is named '" + name + "'");
+        ++kinds;
+      }
+      if (kinds != 1) f.fail("needs exactly one of add_obstacle, remove_obstacle, add_order, fail_drone, close_base, open_base");
       s.events.push_back(e);
     }
   }

@@ -51,6 +51,8 @@ const char* to_string(EventType t) {
     case EventType::failure: return "failure";
     case EventType::obstacle_added: return "obstacle_added";
     case EventType::obstacle_removed: return "obstacle_removed";
+    case EventType::base_closed: return "base_closed";
+    case EventType::base_opened: return "base_opened";
     case EventType::phase_changed: return "phase_changed";
   }
   return "?";
@@ -195,7 +197,8 @@ struct World::Impl {
   std::vector<int> layer_choices = std::vector<int>(sc.layers.size(), 0);
   // Each base's pad is held by one drone at a time: from takeoff until it has
   // left the pad's surroundings, and from its final approach until it lands.
-  std::vector<int> pad_owner = std::vector<int>(sc.bases.size(), -1);  // legs planned on each layer
+  std::vector<int> pad_owner = std::vector<int>(sc.bases.size(), -1);
+  std::vector<char> base_open = std::vector<char>(sc.bases.size(), 1);  // legs planned on each layer
   std::multimap<double, std::size_t> unreleased;  // (release time, order index)
   std::vector<Event> between_steps;  // events of calls made between steps
   std::vector<std::pair<planner::Polygon, std::string>> deferred;  // obstacles waiting for drones to move on
@@ -583,7 +586,9 @@ struct World::Impl {
       for (int id : idle) {
         Drone& d = drones[static_cast<std::size_t>(id)];
         if (d.view.phase != Phase::idle && d.view.phase != Phase::charging) continue;  // taken by an earlier order
-        if (pad_busy[static_cast<std::size_t>(d.view.base)] || pad_owner[static_cast<std::size_t>(d.view.base)] >= 0) continue;
+        if (pad_busy[static_cast<std::size_t>(d.view.base)] || pad_owner[static_cast<std::size_t>(d.view.base)] >= 0 ||
+            !base_open[static_cast<std::size_t>(d.view.base)])
+          continue;
         const double dist = (o.def.destination - d.view.position).norm();
         const double need = round_trip_wh(dist, o.def.payload) + sc.drone.reserve * sc.drone.battery_wh;
         if (d.view.battery_wh < need) continue;
@@ -1339,6 +1344,23 @@ struct World::Impl {
     emit(add ? EventType::obstacle_added : EventType::obstacle_removed, -1, "", by, area.points.front());
   }
 
+  // Drones of a closed base that are away go home to the nearest open base.
+  void rehome_from(std::size_t closed) {
+    for (Drone& d : drones) {
+      if (static_cast<std::size_t>(d.view.base) != closed) continue;
+      const Phase ph = d.view.phase;
+      if (ph == Phase::idle || ph == Phase::charging || ph == Phase::failed || ph == Phase::land) continue;
+      int best = -1;
+      for (std::size_t b = 0; b < sc.bases.size(); ++b)
+        if (base_open[b] && (best < 0 || (sc.bases[b].position - d.view.position).norm() < (sc.bases[static_cast<std::size_t>(best)].position - d.view.position).norm()))
+          best = static_cast<int>(b);
+      if (best < 0) continue;  // every base closed: it keeps its own
+      d.view.base = best;
+      if (!d.outbound) d.goal = sc.bases[static_cast<std::size_t>(best)].position;
+      emit(EventType::replanned, d.view.id, d.view.order, "home base closed: going to " + sc.bases[static_cast<std::size_t>(best)].name, d.view.position);
+    }
+  }
+
   void apply_timed_events() {
     while (next_timed < timed_order.size() && sc.events[timed_order[next_timed]].time <= now) {
       const TimedEventDef& e = sc.events[timed_order[next_timed++]];
@@ -1352,6 +1374,14 @@ struct World::Impl {
           o.def.release = std::max(o.def.release, now);
           orders.push_back(o);
           queue_order(orders.size() - 1);
+          break;
+        }
+        case TimedEventKind::close_base:
+        case TimedEventKind::open_base: {
+          const auto b = static_cast<std::size_t>(e.base);
+          base_open[b] = e.kind == TimedEventKind::open_base;
+          emit(base_open[b] ? EventType::base_opened : EventType::base_closed, -1, "", sc.bases[b].name, sc.bases[b].position);
+          if (!base_open[b]) rehome_from(b);
           break;
         }
         case TimedEventKind::fail_drone:

@@ -71,7 +71,9 @@ struct MovingObstacleDef {
   bool loop = false;             ///< loop the route, else back and forth
 };
 
-enum class TimedEventKind { add_obstacle, remove_obstacle, add_order, fail_drone };
+/// close_base: the base launches nothing more, and its drones in the air go
+/// home to the nearest open base instead; open_base undoes it.
+enum class TimedEventKind { add_obstacle, remove_obstacle, add_order, fail_drone, close_base, open_base };
 
 struct TimedEventDef {
   double time = 0;
@@ -79,6 +81,7 @@ struct TimedEventDef {
   planner::Polygon polygon;      ///< add_obstacle / remove_obstacle: the area
   OrderDef order;                ///< add_order
   int drone = -1;                ///< fail_drone
+  int base = -1;                 ///< close_base / open_base: index into bases
 };
 
 /// What must hold when the run ends; unset fields are not checked.

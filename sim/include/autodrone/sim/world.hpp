@@ -21,7 +21,8 @@ const char* to_string(Phase p);
 
 enum class EventType {
   order_released, order_assigned, order_rejected, takeoff, stop_reached, replanned, altitude_changed,
-  delivered, returned, charged, separation_lost, collision, failure, obstacle_added, obstacle_removed, phase_changed
+  delivered, returned, charged, separation_lost, collision, failure, obstacle_added, obstacle_removed, phase_changed,
+  base_closed, base_opened
 };
 const char* to_string(EventType t);
 

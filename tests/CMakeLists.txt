@@ -61,10 +61,6 @@ foreach(s ${shipped_scenarios})
     list(APPEND labels small)  # also run under ASan + UBSan
   endif()
   set_tests_properties(scenario.${group}.${name} PROPERTIES LABELS "${labels}" TIMEOUT 900 FIXTURES_SETUP scenario_reports)
-  if(group STREQUAL "stress" OR group STREQUAL "benchmark-maps" OR name STREQUAL "city")
-    # Long and CPU-bound: never beside the DDS tests that check the pace.
-    set_tests_properties(scenario.${group}.${name} PROPERTIES RESOURCE_LOCK pace)
-  endif()
 endforeach()
 add_test(NAME scenario.summary COMMAND ${CMAKE_COMMAND} -DREPORTS=${CMAKE_CURRENT_BINARY_DIR}
          -DOUT=${CMAKE_CURRENT_BINARY_DIR}/scenario-summary.md -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/scenario_summary.cmake)
@@ -99,7 +95,8 @@ foreach(t stream order control bad_requests robustness record_replay ros2 stress
                        ENVIRONMENT "CYCLONEDDS_URI=file://${PROJECT_SOURCE_DIR}/idl/cyclonedds.xml")
   math(EXPR dds_domain "${dds_domain} + 1")
 endforeach()
-set_tests_properties(dds.control dds.stress PROPERTIES RESOURCE_LOCK pace)
+# They check the real-time factor: alone on the machine, never beside a long scenario.
+set_tests_properties(dds.control dds.stress PROPERTIES RUN_SERIAL ON)
 # Without CYCLONEDDS_URI the programs use the compiled-in loopback configuration.
 add_test(NAME dds.default_config COMMAND ${CMAKE_COMMAND} -E env --unset=CYCLONEDDS_URI
          bash ${CMAKE_CURRENT_SOURCE_DIR}/dds/default_config_test.sh $<TARGET_FILE_DIR:autodrone-server> ${dds_domain} ${CMAKE_CURRENT_BINARY_DIR}/dds-default)

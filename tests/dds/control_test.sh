@@ -35,4 +35,13 @@ ctl stop >/dev/null || fail "stop rejected"
 wait "$SERVER" || true
 server_alive && fail "server still running after stop"
 grep -q "stopped by a client" "$WORK/server.out" || fail "server did not report the stop"
+# --paused: nothing steps until a resume.
+start_server --paused --speed 10
+sleep 1
+[ "$(status_field paused)" = true ] || fail "--paused does not start paused"
+[ "$(status_field steps)" = 0 ] || fail "--paused, yet $(status_field steps) steps ran"
+ctl resume >/dev/null || fail "resume rejected"
+wait_until 5 test "$(status_field steps)" -gt 0 || fail "resumed from --paused, yet no step ran"
+ctl stop >/dev/null
+wait "$SERVER" || true
 echo PASS

@@ -10,6 +10,7 @@
 #include <sys/resource.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <csignal>
@@ -183,7 +184,7 @@ int main(int argc, char** argv) {
         const auto due = pace.due(world.time());
         if (run.speed > 0 && !run.paused && due > Clock::now()) {
           // Ahead of the wall clock: wait, but wake for requests.
-          if (bridge) bridge->wait_for_requests(std::min<Clock::duration>(due - Clock::now(), std::chrono::milliseconds(20)));
+          if (bridge) bridge->wait_for_requests(std::clamp<Clock::duration>(due - Clock::now(), Clock::duration::zero(), std::chrono::milliseconds(20)));
           else std::this_thread::sleep_until(due);
           if (due > Clock::now()) continue;
         }

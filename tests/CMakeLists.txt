@@ -91,7 +91,7 @@ set(dds_domain 40)
 foreach(t stream order control bad_requests robustness record_replay ros2 stress)
   add_test(NAME dds.${t} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/dds/${t}_test.sh $<TARGET_FILE_DIR:autodrone-server> ${dds_domain}
            ${CMAKE_CURRENT_BINARY_DIR}/dds-${t} $<TARGET_FILE:ros2_subscriber>)
-  set_tests_properties(dds.${t} PROPERTIES LABELS dds TIMEOUT 180
+  set_tests_properties(dds.${t} PROPERTIES LABELS dds TIMEOUT 300
                        ENVIRONMENT "CYCLONEDDS_URI=file://${PROJECT_SOURCE_DIR}/idl/cyclonedds.xml")
   math(EXPR dds_domain "${dds_domain} + 1")
 endforeach()

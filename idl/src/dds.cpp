@@ -1,5 +1,6 @@
 #include "autodrone/dds/dds.hpp"
 
+#include <algorithm>
 #include <cstdlib>
 #include <mutex>
 #include <set>
@@ -89,7 +90,8 @@ void WaitSet::add(dds_entity_t reader) {
 }
 
 int WaitSet::wait(std::chrono::nanoseconds timeout) {
-  return check(dds_waitset_wait(waitset_.get(), nullptr, 0, timeout.count()), "dds_waitset_wait");
+  // A deadline computed a moment ago may already have passed: never negative.
+  return check(dds_waitset_wait(waitset_.get(), nullptr, 0, std::max<std::int64_t>(0, timeout.count())), "dds_waitset_wait");
 }
 
 bool wait_for_matched_publication(dds_entity_t writer, uint32_t n, std::chrono::milliseconds timeout) {
@@ -108,7 +110,7 @@ bool wait_for_data(dds_entity_t reader, std::chrono::milliseconds timeout) {
   Entity ws(check(dds_create_waitset(participant), "dds_create_waitset"));
   Entity cond(check(dds_create_readcondition(reader, DDS_ANY_STATE), "dds_create_readcondition"));
   check(dds_waitset_attach(ws.get(), cond.get(), 0), "dds_waitset_attach");
-  return check(dds_waitset_wait(ws.get(), nullptr, 0, DDS_MSECS(timeout.count())), "dds_waitset_wait") > 0;
+  return check(dds_waitset_wait(ws.get(), nullptr, 0, DDS_MSECS(std::max<std::int64_t>(0, timeout.count()))), "dds_waitset_wait") > 0;
 }
 
 }  // namespace autodrone::dds

@@ -198,7 +198,8 @@ class WaitSet {
   explicit WaitSet(const Participant& p);
   /// Adds a reader: wait() returns when it has unread data.
   void add(dds_entity_t reader);
-  /// Blocks up to `timeout`; returns the number of triggered conditions (0 on timeout).
+  /// Blocks up to `timeout` (a negative one counts as 0); returns the number of
+  /// triggered conditions (0 on timeout).
   int wait(std::chrono::nanoseconds timeout);
 
  private:

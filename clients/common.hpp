@@ -10,6 +10,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <functional>
@@ -147,8 +148,16 @@ int request(dds_domainid_t domain, const dds_topic_descriptor_t& desc, const cha
   sample.client_id = const_cast<char*>(client_id.c_str());
   sample.request_id = 1;
   writer.write(sample);
+  // Discovery is not symmetric: the server may not know our reply reader yet
+  // when it answers. Re-send the same request now and then; the server answers
+  // a repeated (client_id, request_id) with its first reply, applying it once.
+  auto resend = std::chrono::steady_clock::now() + 1s;
   while (left() > 0ms) {
-    replies.wait(std::max(left(), 1ms));
+    replies.wait(std::clamp(left(), 1ms, 200ms));
+    if (std::chrono::steady_clock::now() >= resend) {
+      writer.write(sample);
+      resend = std::chrono::steady_clock::now() + 2s;
+    }
     int verdict = -1;
     replies.take([&](const autodrone_msg_Reply& r, const dds_sample_info_t&) {
       if (client_id != r.client_id || r.request_id != 1) return;

@@ -17,6 +17,8 @@
 #include <cstdio>
 #include <deque>
 #include <fstream>
+#include <functional>
+#include <map>
 #include <iostream>
 #include <limits>
 #include <optional>
@@ -126,6 +128,14 @@ int main(int argc, char** argv) {
   pace.speed = run.speed;
   RateMeter meter;
   std::int64_t step_budget = 0;  // steps to run while paused
+  struct Answer {
+    bool accepted = false;
+    std::string reason, subject;
+  };
+  std::map<std::pair<std::string, std::uint64_t>, Answer> answered;  // the last 100 000 replies
+  std::deque<std::pair<std::string, std::uint64_t>> answered_order;
+  Answer replied;
+  std::function<void(bool, const std::string&, const std::string&)> answer;
   bool stop_requested = false;
   auto done = [&] { return until_done ? world.finished() : world.time() >= def.end_time; };
 
@@ -139,10 +149,25 @@ int main(int argc, char** argv) {
       if (bridge) {
         for (server::Request& r : bridge->take_requests()) {
           status_changed = true;
-          if (!r.malformed.empty()) { bridge->reply(r, false, r.malformed, r.is_order ? r.order.id : r.command); continue; }
+          // A client repeats a request until it hears the reply: answer a
+          // repeat with the first reply, and apply every request once.
+          const auto key = std::make_pair(r.client_id, r.request_id);
+          if (auto seen = answered.find(key); seen != answered.end()) {
+            bridge->reply(r, seen->second.accepted, seen->second.reason, seen->second.subject);
+            continue;
+          }
+          replied = {};
+          answer = [&](bool accepted, const std::string& reason, const std::string& subject) {
+            bridge->reply(r, accepted, reason, subject);
+            replied = {accepted, reason, subject};
+            answered[key] = replied;
+            answered_order.push_back(key);
+            if (answered_order.size() > 100000) { answered.erase(answered_order.front()); answered_order.pop_front(); }
+          };
+          if (!r.malformed.empty()) { answer(false, r.malformed, r.is_order ? r.order.id : r.command); continue; }
           if (r.is_order) {
             const sim::SubmitResult res = world.submit(r.order);
-            bridge->reply(r, res.accepted, res.reason, r.order.id);
+            answer(res.accepted, res.reason, r.order.id);
             continue;
           }
           std::string why;
@@ -175,7 +200,7 @@ int main(int argc, char** argv) {
           } else {
             why = "unknown command '" + r.command + "' (one of: " + kCommands + ")";
           }
-          bridge->reply(r, why.empty(), why, r.command);
+          answer(why.empty(), why, r.command);
         }
       }
       if (stop_requested) break;

@@ -97,6 +97,8 @@ foreach(t stream order control bad_requests robustness record_replay ros2 stress
 endforeach()
 # They check the real-time factor: alone on the machine, never beside a long scenario.
 set_tests_properties(dds.control dds.stress PROPERTIES RUN_SERIAL ON)
+# The stress run measures the pace at 40x: under ASan it would measure ASan.
+set_tests_properties(dds.stress PROPERTIES LABELS "dds;pace")
 # Without CYCLONEDDS_URI the programs use the compiled-in loopback configuration.
 add_test(NAME dds.default_config COMMAND ${CMAKE_COMMAND} -E env --unset=CYCLONEDDS_URI
          bash ${CMAKE_CURRENT_SOURCE_DIR}/dds/default_config_test.sh $<TARGET_FILE_DIR:autodrone-server> ${dds_domain} ${CMAKE_CURRENT_BINARY_DIR}/dds-default)

@@ -2,11 +2,12 @@
 # scenarios/stress/dds-burst.yaml with real clients: a burst of 100 orders from
 # four clients at once (a fifth of them bad), thirty subscribers joining and
 # dying, one stalled subscriber. Every request is answered; the server keeps its
-# pace and its memory; the run ends with every order settled and nobody hit
-# (the scenario's expect: block, the server's exit code).
+# pace and its memory; once every order has settled, a stop ends the run and
+# its expect: block (every order settled, nobody hit) gives the exit code.
 source "$(dirname "$0")/lib.sh"
 SPEED=40
-"$BIN/autodrone-server" --scenario "$HERE/../../scenarios/stress/dds-burst.yaml" --domain "$DOMAIN" --speed $SPEED --until-done --quiet \
+rm -f "$WORK"/replies-*.jsonl
+"$BIN/autodrone-server" --scenario "$HERE/../../scenarios/stress/dds-burst.yaml" --domain "$DOMAIN" --speed $SPEED --quiet \
   --report "$WORK/report.json" >"$WORK/server.out" 2>&1 &
 SERVER=$!
 PIDS+=("$SERVER")
@@ -22,7 +23,7 @@ burst() {
   for i in $(seq 1 25); do
     x=$(( (c * 97 + i * 37) % 380 + 10 )); y=$(( (c * 53 + i * 71) % 280 + 10 ))
     if [ $((i % 5)) -eq 0 ]; then x=90; y=70; fi   # inside a building: must be rejected
-    out=$("$BIN/autodrone-order" --domain "$DOMAIN" --to "$x,$y" --payload 0.5 --id "burst-$c-$i" 2>&1) || true
+    out=$("$BIN/autodrone-order" --domain "$DOMAIN" --to "$x,$y" --payload 0.5 --id "burst-$c-$i" --timeout 60 2>&1) || true
     echo "$out" >>"$WORK/replies-$c.jsonl"
   done
 }
@@ -45,8 +46,18 @@ awk -v r="$rtf" -v s=$SPEED 'BEGIN { exit !(r > 0.7 * s) }' || fail "real-time f
 rss1=$(rss)
 echo "accepted $accepted, rejected $rejected; real-time factor $rtf; server RSS $rss0 -> $rss1 kB"
 [ $((rss1 - rss0)) -lt 65536 ] || fail "server memory grew by $(( (rss1 - rss0) / 1024 )) MB"
-rc=0; timeout 300 tail --pid="$SERVER" -f /dev/null || true
-wait "$SERVER" || rc=$?
+# Then every order settles (delivered or rejected with a reason), and a stop
+# ends the run: its expect: block decides the exit code.
+settled() {
+  local st; st=$(echo_topic status --count 1 --timeout 5)
+  local o d r
+  o=$(echo "$st" | sed -E 's/.*"orders":([0-9]+).*/\1/'); d=$(echo "$st" | sed -E 's/.*"delivered":([0-9]+).*/\1/')
+  r=$(echo "$st" | sed -E 's/.*"rejected":([0-9]+).*/\1/')
+  [ "$o" -ge $((accepted + 20)) ] && [ $((d + r)) -eq "$o" ]   # the burst's and the stream's 20
+}
+wait_until 600 settled || fail "orders still unsettled: $(echo_topic status --count 1 --timeout 5)"
+ctl stop >/dev/null
+rc=0; wait "$SERVER" || rc=$?
 [ $rc -eq 0 ] || fail "the run's expect: failed (exit $rc): $(cat "$WORK/server.out")"
 grep -q '"delivered": ' "$WORK/report.json" || fail "no report"
 echo PASS

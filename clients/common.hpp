@@ -12,13 +12,26 @@
 
 #include <algorithm>
 #include <chrono>
+#include <csignal>
 #include <cstdio>
 #include <functional>
 #include <random>
 #include <string>
 #include <thread>
 
+// Set by SIGINT and SIGTERM once install_stop_signals() ran.
+inline volatile std::sig_atomic_t autodrone_clients_stop = 0;
+extern "C" inline void autodrone_clients_on_stop_signal(int) { autodrone_clients_stop = 1; }
+
 namespace autodrone::clients {
+
+/// Makes Ctrl-C and SIGTERM end the client's loop (see stop_requested) instead of killing it.
+inline void install_stop_signals() {
+  std::signal(SIGINT, autodrone_clients_on_stop_signal);
+  std::signal(SIGTERM, autodrone_clients_on_stop_signal);
+}
+/// True once SIGINT or SIGTERM arrived.
+inline bool stop_requested() { return autodrone_clients_stop != 0; }
 
 namespace dds = autodrone::dds;
 using namespace std::chrono_literals;

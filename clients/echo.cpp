@@ -3,12 +3,6 @@
 // 1 if none arrived, 2 on a usage error.
 #include "common.hpp"
 
-#include <csignal>
-
-namespace {
-volatile std::sig_atomic_t g_stop = 0;
-extern "C" void on_signal(int) { g_stop = 1; }
-}  // namespace
 
 int main(int argc, char** argv) {
   using namespace autodrone::clients;
@@ -26,8 +20,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "autodrone-echo: unknown topic '%s'\n", topic.c_str());
     return kUsage;
   }
-  std::signal(SIGINT, on_signal);
-  std::signal(SIGTERM, on_signal);
+  install_stop_signals();
   std::setvbuf(stdout, nullptr, _IOLBF, 0);
   try {
     dds::Participant p(static_cast<dds_domainid_t>(domain));
@@ -37,7 +30,7 @@ int main(int argc, char** argv) {
     ws.add(reader.get());
     const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout);
     int seen = 0;
-    while (!g_stop && (count == 0 || seen < count)) {
+    while (!stop_requested() && (count == 0 || seen < count)) {
       if (timeout > 0 && std::chrono::steady_clock::now() >= until) break;
       ws.wait(100ms);
       reader.take([&](const nlohmann::json& j, const dds_sample_info_t&) {

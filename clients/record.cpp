@@ -4,15 +4,9 @@
 // Exit 0 if anything was recorded, 1 if nothing arrived, 2 on a usage error.
 #include "common.hpp"
 
-#include <csignal>
 #include <fstream>
 #include <memory>
 #include <vector>
-
-namespace {
-volatile std::sig_atomic_t g_stop = 0;
-extern "C" void on_signal(int) { g_stop = 1; }
-}  // namespace
 
 int main(int argc, char** argv) {
   using namespace autodrone::clients;
@@ -29,8 +23,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "autodrone-record: %s: cannot write\n", file.c_str());
     return kUsage;
   }
-  std::signal(SIGINT, on_signal);
-  std::signal(SIGTERM, on_signal);
+  install_stop_signals();
   try {
     dds::Participant p(static_cast<dds_domainid_t>(domain));
     std::vector<std::unique_ptr<AnyTopic>> topics;
@@ -46,7 +39,7 @@ int main(int argc, char** argv) {
     long recorded = 0;
     for (;;) {
       const double now = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      if (g_stop || (duration > 0 && now >= duration)) break;
+      if (stop_requested() || (duration > 0 && now >= duration)) break;
       ws.wait(50ms);
       const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       for (auto& r : readers)

@@ -5,15 +5,12 @@
 // Exit 0 when done, 1 on a DDS failure, 2 on a usage error or a bad file.
 #include "common.hpp"
 
-#include <csignal>
 #include <fstream>
 #include <map>
 #include <memory>
 #include <vector>
 
 namespace {
-volatile std::sig_atomic_t g_stop = 0;
-extern "C" void on_signal(int) { g_stop = 1; }
 
 struct Entry {
   double t;
@@ -70,8 +67,7 @@ int main(int argc, char** argv) {
     dds_sample_free(probe, t->descriptor, DDS_FREE_ALL);
     entries.push_back({j["t"].get<double>(), t, std::move(j["sample"])});
   }
-  std::signal(SIGINT, on_signal);
-  std::signal(SIGTERM, on_signal);
+  install_stop_signals();
   try {
     dds::Participant p(static_cast<dds_domainid_t>(domain));
     std::map<const dds::TopicInfo*, std::unique_ptr<AnyTopic>> topics;
@@ -88,7 +84,7 @@ int main(int argc, char** argv) {
     const auto t0 = std::chrono::steady_clock::now();
     const double first = entries.empty() ? 0 : entries.front().t;
     for (const Entry& e : entries) {
-      if (g_stop) break;
+      if (stop_requested()) break;
       std::this_thread::sleep_until(t0 + std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>((e.t - first) / speed)));
       writers[e.topic]->write(e.sample);
     }

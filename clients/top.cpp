@@ -6,14 +6,8 @@
 
 #include <unistd.h>
 
-#include <csignal>
 #include <deque>
 #include <map>
-
-namespace {
-volatile std::sig_atomic_t g_stop = 0;
-extern "C" void on_signal(int) { g_stop = 1; }
-}  // namespace
 
 int main(int argc, char** argv) {
   using namespace autodrone::clients;
@@ -23,8 +17,7 @@ int main(int argc, char** argv) {
   app.add_option("--iterations", iterations, "refreshes before exiting (default: until Ctrl-C)")->check(CLI::PositiveNumber);
   app.add_option("--events", events_shown, "latest events shown")->check(CLI::NonNegativeNumber);
   if (const int rc = parse_command_line(app, argc, argv); rc >= 0) return rc;
-  std::signal(SIGINT, on_signal);
-  std::signal(SIGTERM, on_signal);
+  install_stop_signals();
   const bool tty = isatty(STDOUT_FILENO);
   try {
     dds::Participant p(static_cast<dds_domainid_t>(domain));
@@ -35,9 +28,9 @@ int main(int argc, char** argv) {
     std::optional<nlohmann::json> last;
     std::deque<std::string> latest;
     std::map<std::string, long> counts;
-    for (int it = 0; !g_stop && (iterations == 0 || it < iterations); ++it) {
+    for (int it = 0; !stop_requested() && (iterations == 0 || it < iterations); ++it) {
       const auto next = std::chrono::steady_clock::now() + 1s;
-      while (!g_stop && std::chrono::steady_clock::now() < next) {
+      while (!stop_requested() && std::chrono::steady_clock::now() < next) {
         status.wait(100ms);
         status.take([&](const autodrone_msg_Status& s, const dds_sample_info_t&) { last = dds::to_json(s); });
         events.take([&](const autodrone_msg_Event& e, const dds_sample_info_t&) {

@@ -1,13 +1,17 @@
-// Fast method: a sparse visibility graph (the tangent visibility graph of Oh &
-// Leong's SVG) whose nodes are the convex corners of the obstacles and, when the
-// squeeze is allowed, the points where obstacles touch diagonally. An edge joins
-// two nodes that see each other and whose line is tangent to the obstacles at
-// both ends; no shortest path uses any other edge, because a taut string bends
-// only around a convex corner it touches. Each node's edges are computed the
-// first time a search expands it (a visibility scan) and cached, so building a
-// map costs one pass over its cells and queries share the work. A* with the
-// Euclidean heuristic searches the graph; S and D join it through scans of
-// their own.
+// Fast method: an any-angle A* whose search nodes are cones of visibility, in
+// the manner of Anya (Harabor et al., JAIR 2016) and Polyanya (Cui, Harabor &
+// Grastien, IJCAI 2017). A cone is a root (S, or a convex obstacle corner, or a
+// point where obstacles touch diagonally when the squeeze is allowed) and the
+// set of rays from it that still run through free cells, cut row by row by the
+// grid's free runs (the exact scan of visibility_scan.inl). Its key is the
+// root's distance from S plus the shortest way from the root through the
+// cone's current interval to D (D reflected over the interval's line if it
+// lies behind it), so the search reaches into the map only as far as an
+// optimal path can lie. Corners a cone sees become roots of their own, and
+// spread cones only into the wedge a taut path can leave them by: the shadow
+// their obstacle casts. No shortest path bends anywhere else. A map's data is
+// only its free runs and corner lists, built in one pass and updated in place
+// when cells change; queries share nothing else.
 #include "planner_impl.hpp"
 
 #include <algorithm>
@@ -24,29 +28,30 @@ class FastPlanner final : public PlannerImpl {
   FastPlanner(const Grid& grid, bool allow_squeeze) : occ_(grid, allow_squeeze) {
     const int W = occ_.width(), H = occ_.height();
     node_at_.assign(static_cast<std::size_t>(W + 1) * static_cast<std::size_t>(H + 1), -1);
-    nodes_.lines.resize(static_cast<std::size_t>(H) + 1);
-    // Two passes: count, size every array once, then append in lattice order
-    // (which is each line's x order).
+    // Count, size every array once (a fresh planner's allocations are much of
+    // a small map's cost), then fill.
     std::size_t count = 0;
-    std::vector<std::size_t> per_line(static_cast<std::size_t>(H) + 1, 0);
+    for (int Y = 0; Y <= H; ++Y)
+      for (int X = 0; X <= W; ++X) count += is_node(X, Y);
+    pos_.reserve(count);
+    quad_.reserve(count);
+    looked_.reserve(count);
+    list_of_.reserve(count);
     for (int Y = 0; Y <= H; ++Y)
       for (int X = 0; X <= W; ++X)
-        if (is_node(X, Y)) { ++count; ++per_line[static_cast<std::size_t>(Y)]; }
-    pos_.reserve(count); quad_.reserve(count); alive_.reserve(count); done_.reserve(count);
-    first_look_.reserve(count); box_.reserve(count); edges_.reserve(count);
-    for (int Y = 0; Y <= H; ++Y) {
-      nodes_.lines[static_cast<std::size_t>(Y)].reserve(per_line[static_cast<std::size_t>(Y)]);
-      for (int X = 0; X <= W; ++X)
-        if (is_node(X, Y)) add_node(X, Y, /*in_order=*/true);
-    }
+        if (is_node(X, Y)) add_node(X, Y);
   }
 
   const detail::Occupancy& occupancy() const override { return occ_; }
 
   double warm_up() override {
-    auto t0 = std::chrono::steady_clock::now();
-    for (std::uint32_t id = 0; id < pos_.size(); ++id)
-      if (alive_[id] && !done_[id]) expand_edges(id);
+    const auto t0 = std::chrono::steady_clock::now();
+    q_ = &scratch();
+    for (std::uint32_t id = 0; id < pos_.size(); ++id) {
+      if (node_at_[lattice(static_cast<int>(pos_[id].x), static_cast<int>(pos_[id].y))] != static_cast<std::int32_t>(id)) continue;
+      looked_[id] = 1;
+      if (list_of_[id] == kNoList) build_edges(id);
+    }
     return detail::elapsed_us(t0);
   }
 
@@ -61,22 +66,20 @@ class FastPlanner final : public PlannerImpl {
         if (want && id < 0) {
           add_node(X, Y);
         } else if (want && quad_[static_cast<std::size_t>(id)] != occ_.quad_mask(X, Y)) {
-          // Still a node, but its obstacle turned: tangents differ.
+          // Still a corner, but its obstacle turned: its tangents differ.
           quad_[static_cast<std::size_t>(id)] = occ_.quad_mask(X, Y);
           drop_edges(static_cast<std::uint32_t>(id));
         } else if (!want && id >= 0) {
-          auto& line = nodes_.lines[static_cast<std::size_t>(Y)];
-          line.erase(std::find_if(line.begin(), line.end(), [&](auto& n) { return n.second == static_cast<std::uint32_t>(id); }));
-          alive_[static_cast<std::size_t>(id)] = 0;
           --live_nodes_;
           drop_edges(static_cast<std::uint32_t>(id));
+          free_ids_.push_back(static_cast<std::uint32_t>(id));  // reused by the next corner
           id = -1;
         }
       }
     // Every cached scan that looked at the changed area is stale.
-    for (std::uint32_t id = 0; id < pos_.size(); ++id) {
-      if (!done_[id]) continue;
-      const detail::ScanBox& b = box_[id];
+    for (std::uint32_t id = 0; id < list_of_.size(); ++id) {
+      if (list_of_[id] == kNoList) continue;
+      const Box& b = lists_[list_of_[id]].box;
       if (b.x1 < x0 || b.x0 > x1 + 1 || b.y1 < y0 || b.y0 > y1 + 1) continue;
       drop_edges(id);
     }
@@ -84,69 +87,47 @@ class FastPlanner final : public PlannerImpl {
 
   void plan(Pt s, Pt d, PlanResult& out) override {
     const std::size_t n = pos_.size();
-    const std::uint32_t S = static_cast<std::uint32_t>(n), D = S + 1;
-    if (search_.size() < n + 2) search_.resize(n + 2);
-    ++query_;
+    S_ = static_cast<std::uint32_t>(n);
+    D_ = S_ + 1;
+    s_ = s;
+    d_ = d;
+    Scratch& q = scratch();
+    q_ = &q;
+    if (q.search.size() < n + 2) q.search.resize(n + 2);
+    if (++q.query == kMaxQuery) {  // stamps would wrap: forget them all
+      std::fill(q.search.begin(), q.search.end(), NodeSearch{});
+      q.query = 1;
+    }
+    query_ = q.query;
     out.vertices = live_nodes_ + 2;
     out.expanded = 0;
+    relaxed_ = 0;
     if (segment_free(occ_, s, d)) {
       out.status = Status::found;
       out.waypoints = {Vec2(s.x, s.y), Vec2(d.x, d.y)};
-      out.edges = edge_count_;
+      out.edges = 1;
       return;
     }
-    heap_.clear();
-    auto relax = [&](std::uint32_t v, double gv, std::uint32_t from, Pt pv) {
-      NodeSearch& sv = search_[v];
-      if (sv.seen == query_ && (sv.closed == query_ || sv.g <= gv)) return;
-      sv.seen = query_;
-      sv.g = gv;
-      sv.parent = from;
-      heap_.push(gv + detail::dist(pv, d), v);
-    };
-    search_[S] = {0.0, S, query_, query_};
-    detail::scan_visible(occ_, nodes_, s, [&](std::uint32_t v, int X, int Y) {
-      if (!tangent(v, X - s.x, Y - s.y)) return;
-      Pt pv{double(X), double(Y)};
-      relax(v, detail::dist(s, pv), S, pv);
-    });
+    heap_().clear();
+    q.cones.clear();
+    search_(S_) = {0.0, S_, 2 * query_ + 1};
+    expand_root(S_);
     bool reached = false;
-    while (!heap_.empty()) {
-      auto [f, u] = heap_.pop();
-      if (search_[u].closed == query_) continue;
-      search_[u].closed = query_;
-      if (u == D) { reached = true; break; }
-      ++out.expanded;
-      // The next node to expand is probably the heap's top: start loading its
-      // edge list now, the search's main cache miss.
-      if (!heap_.empty() && heap_.items[0].second < n) {
-        const auto& next = edges_[heap_.items[0].second];
-        __builtin_prefetch(next.data());
-      }
-      const Pt pu = pos_[u];
-      const Pt pp = search_[u].parent == S ? s : pos_[search_[u].parent];
-      // The last leg: only from a node where turning towards D is taut.
-      const double gu = search_[u].g;
-      if (search_[D].closed != query_ && taut(u, pp, pu, d) && segment_free(occ_, pu, d)) relax(D, gu + detail::dist(pu, d), u, d);
-      auto consider = [&](std::uint32_t v, Pt pv) {
-        if (search_[v].closed != query_ && taut(u, pp, pu, pv)) relax(v, gu + detail::dist(pu, pv), u, pv);
-      };
-      Pt from, to;
-      taut_wedge(u, pp, pu, from, to);
-      if (!done_[u] && first_look_[u] == 0) {
-        // First time this node is expanded: scan only the wedge a taut path can
-        // leave it by. A node expanded again gets its full, cached scan.
-        first_look_[u] = 1;
-        detail::scan_wedge(occ_, nodes_, pu, from, to, [&](std::uint32_t v, int X, int Y) {
-          const Pt pv{double(X), double(Y)};
-          if (tangent(v, X - pu.x, Y - pu.y)) consider(v, pv);
-        });
+    while (!heap_().empty()) {
+      const auto [f, id] = heap_().pop();
+      if (id & kConeBit) {
+        const ConeNode c = q.cones[id & ~kConeBit];
+        advance(c);
         continue;
       }
-      if (!done_[u]) expand_edges(u);
-      for_each_edge_in_wedge(u, from, to, [&](std::uint32_t v) { consider(v, pos_[v]); });
+      NodeSearch& su = search_(id);
+      if (closed(su)) continue;
+      su.stamp = 2 * query_ + 1;
+      if (id == D_) { reached = true; break; }
+      ++out.expanded;
+      expand_root(id);
     }
-    out.edges = edge_count_;
+    out.edges = relaxed_;
     if (!reached) {
       out.status = Status::unreachable;
       out.reason = "no obstacle-free path joins the endpoints";
@@ -154,44 +135,298 @@ class FastPlanner final : public PlannerImpl {
     }
     out.status = Status::found;
     std::vector<Pt> rev;
-    for (std::uint32_t v = D; v != S; v = search_[v].parent) rev.push_back(v == D ? d : pos_[v]);
+    for (std::uint32_t v = D_; v != S_; v = search_(v).parent) rev.push_back(v == D_ ? d : pos_[v]);
     rev.push_back(s);
     out.waypoints.clear();
     for (auto it = rev.rbegin(); it != rev.rend(); ++it) out.waypoints.emplace_back(it->x, it->y);
   }
 
  private:
+  static constexpr std::uint32_t kConeBit = 0x80000000u;
+  // A search node of the cone kind: the rays `cone` from `root` that run free up
+  // to the near line of strip j, about to cross it in direction dir.
+  struct ConeNode {
+    detail::Cone cone;
+    std::uint32_t root = 0;
+    int j = 0;
+    int dir = 1;
+  };
+
   std::size_t lattice(int X, int Y) const {
     return static_cast<std::size_t>(Y) * static_cast<std::size_t>(occ_.width() + 1) + static_cast<std::size_t>(X);
   }
-  // A convex corner (one of the four cells blocked) or, with the squeeze, a pinch.
+  // A convex corner (one of the four cells blocked) or, with the squeeze, a
+  // pinch: a table over the four-cell mask, since a random map makes this
+  // branch unpredictable at every lattice point.
   bool is_node(int X, int Y) const {
-    const std::uint8_t m = occ_.quad_mask(X, Y);
-    if (m == detail::kQ0 || m == detail::kQ1 || m == detail::kQ2 || m == detail::kQ3) return true;
-    return occ_.allow_squeeze() && occ_.is_pinch(X, Y);
+    constexpr std::uint16_t convex = 1u << detail::kQ0 | 1u << detail::kQ1 | 1u << detail::kQ2 | 1u << detail::kQ3;
+    constexpr std::uint16_t pinch = 1u << (detail::kQ0 | detail::kQ2) | 1u << (detail::kQ1 | detail::kQ3);
+    const std::uint16_t nodes = occ_.allow_squeeze() ? convex | pinch : convex;
+    return (nodes >> occ_.quad_mask(X, Y)) & 1u;
   }
-  // in_order: the caller appends in increasing x on each line (construction).
-  void add_node(int X, int Y, bool in_order = false) {
-    const auto id = static_cast<std::uint32_t>(pos_.size());
+  void add_node(int X, int Y) {
+    ++live_nodes_;
+    if (!free_ids_.empty()) {
+      const std::uint32_t id = free_ids_.back();
+      free_ids_.pop_back();
+      node_at_[lattice(X, Y)] = static_cast<std::int32_t>(id);
+      pos_[id] = {double(X), double(Y)};
+      quad_[id] = occ_.quad_mask(X, Y);
+      looked_[id] = 0;
+      return;
+    }
+    node_at_[lattice(X, Y)] = static_cast<std::int32_t>(pos_.size());
     pos_.push_back({double(X), double(Y)});
     quad_.push_back(occ_.quad_mask(X, Y));
-    alive_.push_back(1);
-    done_.push_back(0);
-    first_look_.push_back(0);
-    box_.push_back({});
-    edges_.emplace_back();
-    node_at_[lattice(X, Y)] = static_cast<std::int32_t>(id);
-    auto& line = nodes_.lines[static_cast<std::size_t>(Y)];
-    if (in_order) line.emplace_back(X, id);
-    else line.insert(std::upper_bound(line.begin(), line.end(), std::make_pair(X, id)), {X, id});
-    ++live_nodes_;
+    looked_.push_back(0);
+    list_of_.push_back(kNoList);
   }
   void drop_edges(std::uint32_t id) {
-    if (!done_[id]) return;
-    edge_count_ -= edges_[id].size();
-    edges_[id].clear();
-    edges_[id].shrink_to_fit();
-    done_[id] = 0;
+    if (list_of_[id] == kNoList) return;
+    EdgeList& l = lists_[list_of_[id]];
+    edge_count_ -= l.edges.size();
+    l.edges.clear();
+    l.edges.shrink_to_fit();
+    free_lists_.push_back(list_of_[id]);
+    list_of_[id] = kNoList;
+  }
+  Pt at(std::uint32_t v) const { return v == S_ ? s_ : v == D_ ? d_ : pos_[v]; }
+
+  void relax(std::uint32_t v, double gv, std::uint32_t from, Pt pv) {
+    ++relaxed_;
+    NodeSearch& sv = search_(v);
+    if ((sv.stamp >> 1) == query_ && (closed(sv) || sv.g <= gv)) return;
+    sv.stamp = 2 * query_;
+    sv.g = gv;
+    sv.parent = from;
+    heap_().push(gv + detail::dist(pv, d_), v);
+  }
+
+  // Root u was closed. The first time a corner is ever expanded, and always
+  // for S: send cones into the wedge a taut path can leave it by (everywhere,
+  // for S) and walk the lattice line it lies on. A corner expanded again (a
+  // doorway many queries pass) gets its tangent edges scanned once and
+  // cached, and later expansions take those in the wedge.
+  void expand_root(std::uint32_t u) {
+    const Pt pu = at(u);
+    Pt from{1, 0}, to{1, 0};
+    const bool all = u == S_;
+    if (!all) taut_wedge(u, pos_or_s(search_(u).parent), pu, from, to);
+    if (!all && looked_[u]) {
+      if (list_of_[u] == kNoList) build_edges(u);
+      const Pt pp = pos_or_s(search_(u).parent);
+      const double gu = search_(u).g;
+      if (!closed(search_(D_)) && taut(u, pp, pu, d_) && segment_free(occ_, pu, d_)) relax(D_, gu + detail::dist(pu, d_), u, d_);
+      for_each_edge_in_wedge(u, from, to, [&](std::uint32_t v) {
+        const Pt pv = pos_[v];
+        if (!closed(search_(v)) && taut(u, pp, pu, pv)) relax(v, gu + detail::dist(pu, pv), u, pv);
+      });
+      return;
+    }
+    if (!all) looked_[u] = 1;
+    auto in_wedge = [&](double x, double y) {
+      if (all) return true;
+      const double c1 = from.x * y - from.y * x, c2 = x * to.y - y * to.x;
+      if (c1 < 0 || c2 < 0) return false;
+      // Collinear with an edge counts only in that edge's direction, not opposite it.
+      if (c1 == 0 && from.x * x + from.y * y < 0) return false;
+      if (c2 == 0 && to.x * x + to.y * y < 0) return false;
+      return true;
+    };
+    const int H = occ_.height();
+    // Upper half: slope dx/dy falls as the angle grows, so `from` bounds it above.
+    if (all || from.y > 0 || to.y > 0 || in_wedge(0, 1)) {
+      ConeNode c{{}, u, detail::first_strip(pu, +1), +1};
+      if (!all && from.y > 0) { c.cone.hi = {from.x, from.y}; c.cone.hi_open = false; }
+      if (!all && to.y > 0) { c.cone.lo = {to.x, to.y}; c.cone.lo_open = false; }
+      if (c.j < H) advance(c);
+    }
+    // Lower half: slope dx/|dy| grows with the angle, so `from` bounds it below.
+    if (all || from.y < 0 || to.y < 0 || in_wedge(0, -1)) {
+      ConeNode c{{}, u, detail::first_strip(pu, -1), -1};
+      if (!all && from.y < 0) { c.cone.lo = {from.x, -from.y}; c.cone.lo_open = false; }
+      if (!all && to.y < 0) { c.cone.hi = {to.x, -to.y}; c.cone.hi_open = false; }
+      if (c.j >= 0) advance(c);
+    }
+    if (pu.y != std::floor(pu.y)) return;
+    const double gu = search_(u).g;
+    const Pt pp = all ? pu : pos_or_s(search_(u).parent);
+    auto corner = [&](int X, int Y) {
+      const std::int32_t v = node_at_[lattice(X, Y)];
+      const Pt pv{double(X), double(Y)};
+      if (v >= 0 && tangent(std::uint32_t(v), X - pu.x, Y - pu.y) && (all || taut(u, pp, pu, pv)))
+        relax(std::uint32_t(v), gu + detail::dist(pu, pv), u, pv);
+    };
+    for (int dir : {+1, -1}) {
+      if (!in_wedge(dir, 0)) continue;
+      detail::walk_line(occ_, pu, dir, corner);
+      // D on this line, ahead: the walk above sees only nodes.
+      if (d_.y == pu.y && (d_.x - pu.x) * dir > 0 && segment_free(occ_, pu, d_)) relax(D_, gu + detail::dist(pu, d_), u, d_);
+    }
+  }
+  Pt pos_or_s(std::uint32_t v) const { return v == S_ ? s_ : pos_[v]; }
+
+  // Pseudo-angle in [0, 4), increasing counter-clockwise from +x: monotone in
+  // the true angle and free of trigonometry.
+  static float diamond(double dx, double dy) {
+    double d;
+    if (dy >= 0) d = dx >= 0 ? dy / (dx + dy) : 1 - dx / (-dx + dy);
+    else d = dx < 0 ? 2 - dy / (-dx - dy) : 3 + dx / (dx - dy);
+    return static_cast<float>(d);
+  }
+  // Every corner u sees along a line tangent to the obstacles at both ends,
+  // sorted by angle, and the box of cells the scan looked at (for changes).
+  void build_edges(std::uint32_t u) {
+    std::uint32_t slot;
+    if (!free_lists_.empty()) {
+      slot = free_lists_.back();
+      free_lists_.pop_back();
+    } else {
+      slot = static_cast<std::uint32_t>(lists_.size());
+      lists_.emplace_back();
+    }
+    list_of_[u] = slot;
+    EdgeList& l = lists_[slot];
+    const Pt pu = pos_[u];
+    const int W = occ_.width(), H = occ_.height();
+    l.box = {static_cast<int>(pu.x) - 1, static_cast<int>(pu.y) - 1, static_cast<int>(pu.x) + 1, static_cast<int>(pu.y) + 1};
+    auto corner = [&](int X, int Y) {
+      const std::int32_t v = node_at_[lattice(X, Y)];
+      const double dx = X - pu.x, dy = Y - pu.y;
+      if (v >= 0 && std::uint32_t(v) != u && tangent(u, dx, dy) && tangent(std::uint32_t(v), dx, dy))
+        l.edges.push_back({diamond(dx, dy), std::uint32_t(v)});
+    };
+    std::vector<detail::Cone>& cones = q_->kids;
+    thread_local std::vector<detail::Cone> next;
+    for (int dir : {+1, -1}) {
+      cones.assign(1, detail::Cone{});
+      for (int j = detail::first_strip(pu, dir); !cones.empty() && j >= 0 && j < H; j += dir) {
+        // The cells every cone looks at in this row, blocked or not.
+        const double h0 = dir > 0 ? j - pu.y : pu.y - (j + 1), h1 = h0 + 1;
+        for (const detail::Cone& c : cones) {
+          double xmin = -1, xmax = W + 1.0;
+          if (h0 > 0 && c.lo.d > 0) xmin = pu.x + std::min(c.lo.n / c.lo.d * h0, c.lo.n / c.lo.d * h1);
+          if (h0 > 0 && c.hi.d > 0) xmax = pu.x + std::max(c.hi.n / c.hi.d * h0, c.hi.n / c.hi.d * h1);
+          if (h0 <= 0) xmin = xmax = pu.x;
+          l.box.x0 = std::min(l.box.x0, static_cast<int>(std::floor(std::max(-1.0, xmin))) - 1);
+          l.box.x1 = std::max(l.box.x1, static_cast<int>(std::ceil(std::min(W + 1.0, xmax))) + 1);
+        }
+        l.box.y0 = std::min(l.box.y0, j);
+        l.box.y1 = std::max(l.box.y1, j + 1);
+        next.clear();
+        for (const detail::Cone& c : cones) detail::cross_strip(occ_, pu, dir, j, c, corner, next);
+        std::swap(cones, next);
+      }
+      detail::walk_line(occ_, pu, dir, corner);
+    }
+    // A line walk may run the width of the map next to the node's rows.
+    l.box.x0 = -1;
+    l.box.x1 = std::max(l.box.x1, W + 1);
+    std::sort(l.edges.begin(), l.edges.end(), [](const Edge& a, const Edge& b) { return a.key < b.key || (a.key == b.key && a.to < b.to); });
+    l.edges.erase(std::unique(l.edges.begin(), l.edges.end(), [](const Edge& a, const Edge& b) { return a.to == b.to; }), l.edges.end());
+    edge_count_ += l.edges.size();
+  }
+  // Cached edges of u in the closed wedge from -> to (counter-clockwise, < 180
+  // degrees). The key range is widened past float rounding: callers test
+  // tautness exactly.
+  template <class F>
+  void for_each_edge_in_wedge(std::uint32_t u, Pt from, Pt to, F&& f) const {
+    const auto& e = lists_[list_of_[u]].edges;
+    constexpr float slack = 1e-5f;
+    const float lo = diamond(from.x, from.y) - slack, hi = diamond(to.x, to.y) + slack;
+    auto first_at_least = [&](float a) {
+      return std::lower_bound(e.begin(), e.end(), a, [](const Edge& x, float v) { return x.key < v; });
+    };
+    auto first_above = [&](float a) {
+      return std::upper_bound(e.begin(), e.end(), a, [](float v, const Edge& x) { return v < x.key; });
+    };
+    auto run = [&](auto b, auto end) {
+      for (; b != end; ++b) f(b->to);
+    };
+    if (lo <= hi && lo >= 0 && hi < 4) {
+      run(first_at_least(lo), first_above(hi));
+    } else {  // the wedge wraps through +x
+      run(first_at_least(lo < 0 ? lo + 4 : lo), e.end());
+      run(e.begin(), first_above(hi >= 4 ? hi - 4 : hi));
+    }
+  }
+
+  // Lower bound on a path from root r through the cone's interval [xa, xb] on
+  // line Y (the cone heads in direction dir) to D: D reflected over the line
+  // if it lies behind it; the sum of distances is convex along the line, so the
+  // clamped crossing point is its minimum.
+  double through_interval(Pt r, double xa, double xb, double Y, int dir) const {
+    const double ty = (d_.y - Y) * dir >= 0 ? d_.y : 2 * Y - d_.y;
+    double x = r.x + (d_.x - r.x) * (Y - r.y) / (ty - r.y);
+    x = std::clamp(x, xa, xb);
+    const Pt p{x, Y};
+    return detail::dist(r, p) + detail::dist(p, {d_.x, ty});
+  }
+
+  // Takes cone c across its next strip: D in the strip, nodes on the far line;
+  // the children go to the heap, or on at once while one child would be the
+  // next pop anyway.
+  void advance(ConeNode c) {
+    const int H = occ_.height();
+    const Pt r = at(c.root);
+    const double g = search_(c.root).g;
+    const Pt pp = c.root == S_ ? r : pos_or_s(search_(c.root).parent);
+    auto corner = [&](int X, int Y) {
+      const std::int32_t v = node_at_[lattice(X, Y)];
+      const Pt pv{double(X), double(Y)};
+      if (v >= 0 && tangent(std::uint32_t(v), X - r.x, Y - r.y) && (c.root == S_ || taut(c.root, pp, r, pv)))
+        relax(std::uint32_t(v), g + detail::dist(r, pv), c.root, pv);
+    };
+    while (true) {
+      if (!closed(search_(D_))) check_target(c, r, g);
+      q_->kids.clear();
+      detail::cross_strip(occ_, r, c.dir, c.j, c.cone, corner, q_->kids);
+      const int nj = c.j + c.dir;
+      if (q_->kids.empty() || nj < 0 || nj >= H) return;
+      const double Y = c.dir > 0 ? nj : nj + 1.0;
+      const double h1 = std::abs(Y - r.y);
+      const double top = heap_().empty() ? std::numeric_limits<double>::infinity() : heap_().items[0].first;
+      if (q_->kids.size() == 1) {
+        const detail::Cone& k = q_->kids[0];
+        const double f = g + through_interval(r, r.x + k.lo.n / k.lo.d * h1, r.x + k.hi.n / k.hi.d * h1, Y, c.dir);
+        if (f <= top) {  // it would be the next pop: no need to queue it
+          c.cone = k;
+          c.j = nj;
+          continue;
+        }
+        push_cone(k, c.root, nj, c.dir, f);
+        return;
+      }
+      for (const detail::Cone& k : q_->kids)
+        push_cone(k, c.root, nj, c.dir, g + through_interval(r, r.x + k.lo.n / k.lo.d * h1, r.x + k.hi.n / k.hi.d * h1, Y, c.dir));
+      return;
+    }
+  }
+  void push_cone(const detail::Cone& k, std::uint32_t root, int j, int dir, double f) {
+    heap_().push(f, static_cast<std::uint32_t>(q_->cones.size()) | kConeBit);
+    q_->cones.push_back({k, root, j, dir});
+  }
+
+  // D inside strip c.j, seen from root r through cone c.
+  void check_target(const ConeNode& c, Pt r, double g) {
+    const double ylo = c.dir > 0 ? std::max(r.y, double(c.j)) : std::min(r.y, double(c.j + 1));
+    const double yhi = c.dir > 0 ? c.j + 1.0 : double(c.j);
+    if ((d_.y - ylo) * c.dir < 0 || (yhi - d_.y) * c.dir < 0) return;
+    const double hd = std::abs(d_.y - r.y);
+    if (hd == 0) return;  // on the root's line: the horizontal walk's case
+    const double dx = d_.x - r.x;
+    if (!detail::cone_contains(c.cone, {dx, hd})) return;
+    const double h0 = std::abs(ylo - r.y);
+    // The ray enters the strip at r.x + dx * h0 / hd; it and D must lie in the
+    // closed extent of one free run (compared cross-multiplied, exactly).
+    for (const detail::Run& run : occ_.runs(c.j)) {
+      const bool enters = (run.begin - r.x) * hd <= dx * h0 && dx * h0 <= (run.end - r.x) * hd;
+      if (h0 == 0 ? (run.begin <= r.x && r.x <= run.end && run.begin <= d_.x && d_.x <= run.end)
+                  : (enters && run.begin <= d_.x && d_.x <= run.end)) {
+        relax(D_, g + detail::dist(r, d_), c.root, d_);
+        return;
+      }
+    }
   }
   // The line through node v with direction (dx, dy) is tangent to the blocked
   // cells at v: it enters none of them near v.
@@ -240,71 +475,59 @@ class FastPlanner final : public PlannerImpl {
     }
     return any;
   }
-  // Pseudo-angle in [0, 4), increasing counter-clockwise from +x: monotone in
-  // the true angle and free of trigonometry.
-  static float diamond(double dx, double dy) {
-    double d;
-    if (dy >= 0) d = dx >= 0 ? dy / (dx + dy) : 1 - dx / (-dx + dy);
-    else d = dx < 0 ? 2 - dy / (-dx - dy) : 3 + dx / (dx - dy);
-    return static_cast<float>(d);
-  }
-  // Cached edges in the closed wedge from -> to (counter-clockwise, < 180 deg).
-  // The key range is widened past float rounding: callers test tautness exactly.
-  template <class F>
-  void for_each_edge_in_wedge(std::uint32_t u, Pt from, Pt to, F&& f) const {
-    const auto& e = edges_[u];
-    constexpr float slack = 1e-5f;
-    const float lo = diamond(from.x, from.y) - slack, hi = diamond(to.x, to.y) + slack;
-    auto first_at_least = [&](float a) {
-      return std::lower_bound(e.begin(), e.end(), a, [](const Edge& x, float v) { return x.key < v; });
-    };
-    auto first_above = [&](float a) {
-      return std::upper_bound(e.begin(), e.end(), a, [](float v, const Edge& x) { return v < x.key; });
-    };
-    auto run = [&](auto b, auto end) {
-      for (; b != end; ++b) f(b->to);
-    };
-    if (lo <= hi && lo >= 0 && hi < 4) {
-      run(first_at_least(lo), first_above(hi));
-    } else {  // the wedge wraps through +x
-      run(first_at_least(lo < 0 ? lo + 4 : lo), e.end());
-      run(e.begin(), first_above(hi >= 4 ? hi - 4 : hi));
-    }
-  }
-  void expand_edges(std::uint32_t u) {
-    const Pt pu = pos_[u];
-    auto& out = edges_[u];
-    box_[u] = detail::scan_visible(occ_, nodes_, pu, [&](std::uint32_t v, int X, int Y) {
-      const double dx = X - pu.x, dy = Y - pu.y;
-      if (tangent(u, dx, dy) && tangent(v, dx, dy)) out.push_back({diamond(dx, dy), v});
-    });
-    std::sort(out.begin(), out.end(), [](const Edge& a, const Edge& b) { return a.key < b.key; });
-    done_[u] = 1;
-    edge_count_ += out.size();
-  }
 
   detail::Occupancy occ_;
-  detail::LineNodes nodes_;
   std::vector<std::int32_t> node_at_;
   std::vector<Pt> pos_;
-  std::vector<std::uint8_t> quad_, alive_, done_, first_look_;
-  std::vector<detail::ScanBox> box_;
+  std::vector<std::uint8_t> quad_;
+  std::vector<std::uint32_t> free_ids_;  // slots of corners that went away
+  std::size_t live_nodes_ = 0;
+  // Cached tangent edges of corners expanded more than once.
   struct Edge {
     float key;  // direction from the node as a pseudo-angle (see diamond)
     std::uint32_t to;
   };
-  std::vector<std::vector<Edge>> edges_;  // sorted by angle
-  std::size_t edge_count_ = 0, live_nodes_ = 0;
-  // Per-query scratch, sized to the node count and reused (generation stamps).
-  struct NodeSearch {  // one cache line's worth per node, touched together
+  struct Box {
+    int x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+  };
+  struct EdgeList {
+    std::vector<Edge> edges;
+    Box box;  // cells the scan looked at
+  };
+  static constexpr std::uint32_t kNoList = 0xffffffffu;
+  std::vector<std::uint8_t> looked_;     // expanded at least once (any query)
+  std::vector<std::uint32_t> list_of_;   // index into lists_, or kNoList
+  std::vector<EdgeList> lists_;
+  std::vector<std::uint32_t> free_lists_;
+  std::size_t edge_count_ = 0;
+  // Per-query scratch: one per thread, shared by every planner on it, sized
+  // to the largest map seen and reused (Detour's way: a fresh planner
+  // allocates nothing to search). Entries count for the query whose stamp
+  // they carry.
+  struct NodeSearch {
     double g = 0;
     std::uint32_t parent = 0;
-    std::uint32_t seen = 0;    // query that set g
-    std::uint32_t closed = 0;  // query that expanded it
+    std::uint32_t stamp = 0;  // 2 * query once g is set, + 1 once expanded
   };
-  std::vector<NodeSearch> search_;
-  std::uint32_t query_ = 0;
-  detail::MinHeap heap_;
+  struct Scratch {
+    std::vector<NodeSearch> search;
+    std::vector<ConeNode> cones;
+    std::vector<detail::Cone> kids;
+    detail::MinHeap heap;
+    std::uint32_t query = 0;
+  };
+  static constexpr std::uint32_t kMaxQuery = 0x7fffffffu;
+  static Scratch& scratch() {
+    thread_local Scratch s;
+    return s;
+  }
+  NodeSearch& search_(std::uint32_t v) { return q_->search[v]; }
+  detail::MinHeap& heap_() { return q_->heap; }
+  bool closed(const NodeSearch& n) const { return n.stamp == 2 * query_ + 1; }
+  Scratch* q_ = nullptr;
+  std::uint32_t query_ = 0, S_ = 0, D_ = 0;
+  std::size_t relaxed_ = 0;
+  Pt s_, d_;
 };
 
 }  // namespace

@@ -33,8 +33,8 @@ class PaperPlanner final : public PlannerImpl {
  public:
   PaperPlanner(const Grid& grid, bool allow_squeeze) : occ_(grid, allow_squeeze) { build(); }
 
+  double warm_up() override { return 0.0; }  // the graph is complete after construction
   const detail::Occupancy& occupancy() const override { return occ_; }
-  double warm_up() override { return 0.0; }
   void changed(const Grid& grid, int, int y0, int, int y1) override {
     // The paper recomputes its graphs from scratch; so does this method.
     occ_.refresh(grid, y0, y1);

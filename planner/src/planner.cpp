@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <optional>
 #include <sstream>
 
 namespace autodrone::planner {
@@ -41,9 +42,10 @@ std::string fmt_point(const Vec2& p) {
 }  // namespace
 
 struct Planner::State {
-  Grid original;  // as given
-  Grid search;    // inflated by the clearance
+  Grid original;                 // as given
+  std::optional<Grid> inflated;  // by the clearance, if there is one (a copy saved otherwise)
   std::unique_ptr<PlannerImpl> engine;
+  const Grid& search() const { return inflated ? *inflated : original; }
 };
 
 Planner::Planner(const Grid& grid, PlannerDef def) : def_(def) {
@@ -52,8 +54,8 @@ Planner::Planner(const Grid& grid, PlannerDef def) : def_(def) {
   auto t0 = std::chrono::steady_clock::now();
   state_ = std::make_unique<State>();
   state_->original = grid;
-  state_->search = grid.inflated(def.clearance_m);
-  state_->engine = make_impl(state_->search, def);
+  if (def.clearance_m > 0) state_->inflated = grid.inflated(def.clearance_m);
+  state_->engine = make_impl(state_->search(), def);
   build_us_ = detail::elapsed_us(t0);
 }
 
@@ -61,25 +63,26 @@ Planner::~Planner() = default;
 Planner::Planner(Planner&&) noexcept = default;
 Planner& Planner::operator=(Planner&&) noexcept = default;
 
-const Grid& Planner::grid() const { return state_->original; }
-const Grid& Planner::search_grid() const { return state_->search; }
-
 double Planner::warm_up() { return state_->engine->warm_up(); }
+
+const Grid& Planner::grid() const { return state_->original; }
+const Grid& Planner::search_grid() const { return state_->search(); }
+
 
 PlanResult Planner::plan(const Vec2& from, const Vec2& to) {
   auto t0 = std::chrono::steady_clock::now();
   PlanResult out;
   out.build_us = build_us_;
   const State& g = *state_;
-  const double p = g.search.cell_size();
+  const double p = g.search().cell_size();
   auto check = [&](const Vec2& pt, const char* name) -> bool {
     if (!std::isfinite(pt.x()) || !std::isfinite(pt.y())) {
       out.reason = std::string(name) + " is not a finite point";
       return false;
     }
-    if (pt.x() < 0 || pt.y() < 0 || pt.x() > g.search.width_m() || pt.y() > g.search.height_m()) {
-      out.reason = std::string(name) + " " + fmt_point(pt) + " is outside the map [0, " + std::to_string(g.search.width_m()) +
-                   "] x [0, " + std::to_string(g.search.height_m()) + "] m";
+    if (pt.x() < 0 || pt.y() < 0 || pt.x() > g.search().width_m() || pt.y() > g.search().height_m()) {
+      out.reason = std::string(name) + " " + fmt_point(pt) + " is outside the map [0, " + std::to_string(g.search().width_m()) +
+                   "] x [0, " + std::to_string(g.search().height_m()) + "] m";
       return false;
     }
     const detail::Pt c{pt.x() / p, pt.y() / p};
@@ -88,7 +91,7 @@ PlanResult Planner::plan(const Vec2& from, const Vec2& to) {
       if (!detail::point_in_free_cells(g.original, c, true))
         out.reason = std::string(name) + " " + fmt_point(pt) + " is inside an obstacle (cell " +
                      std::to_string(static_cast<int>(std::floor(c.x))) + ", " + std::to_string(static_cast<int>(std::floor(c.y))) + ")";
-      else if (!detail::point_in_free_cells(g.search, c, true))
+      else if (!detail::point_in_free_cells(g.search(), c, true))
         out.reason = std::string(name) + " " + fmt_point(pt) + " is closer than the clearance " + std::to_string(def_.clearance_m) +
                      " m to an obstacle";
       else
@@ -150,8 +153,8 @@ double Planner::update(std::span<const CellChange> changes) {
     const double r = def_.clearance_m / g.original.cell_size();
     const int k = static_cast<int>(std::ceil(r)) + 1;
     x0 -= k; y0 -= k; x1 += k; y1 += k;
-    for (int y = std::max(0, y0); y <= std::min(g.search.height() - 1, y1); ++y)
-      for (int x = std::max(0, x0); x <= std::min(g.search.width() - 1, x1); ++x) {
+    for (int y = std::max(0, y0); y <= std::min(g.original.height() - 1, y1); ++y)
+      for (int x = std::max(0, x0); x <= std::min(g.original.width() - 1, x1); ++x) {
         bool blocked = false;
         double h = 0;
         for (int dy = -k; dy <= k; ++dy)
@@ -163,12 +166,10 @@ double Planner::update(std::span<const CellChange> changes) {
               h = std::max(h, g.original.obstacle_height(x + dx, y + dy));
             }
           }
-        g.search.set(x, y, blocked, h);
+        g.inflated->set(x, y, blocked, h);
       }
-  } else {
-    for (const CellChange& c : changes) g.search.set(c.cell.x, c.cell.y, c.blocked, c.height_m);
   }
-  state_->engine->changed(g.search, x0, y0, x1, y1);
+  state_->engine->changed(g.search(), x0, y0, x1, y1);
   return detail::elapsed_us(t0);
 }
 

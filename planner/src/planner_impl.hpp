@@ -15,7 +15,7 @@ class PlannerImpl {
   virtual void plan(detail::Pt from, detail::Pt to, PlanResult& out) = 0;
   /// Occupancy of rows [y0, y1] changed in `grid` (already applied).
   virtual void changed(const Grid& grid, int x0, int y0, int x1, int y1) = 0;
-  /// Builds everything lazily built; returns microseconds.
+  /// Builds everything built lazily; returns microseconds.
   virtual double warm_up() = 0;
   virtual const detail::Occupancy& occupancy() const = 0;
 };
@@ -31,16 +31,18 @@ inline double elapsed_us(std::chrono::steady_clock::time_point since) {
 inline double dist(Pt a, Pt b) { return std::sqrt((a.x - b.x) * (a.x - b.x) + (a.y - b.y) * (a.y - b.y)); }
 
 /// Binary min-heap of (key, id) with lazy deletion; storage kept between queries.
+/// Ordered by key alone (ties in the heap's own, deterministic order).
 struct MinHeap {
   std::vector<std::pair<double, std::uint32_t>> items;
+  static bool later(const std::pair<double, std::uint32_t>& a, const std::pair<double, std::uint32_t>& b) { return a.first > b.first; }
   void clear() { items.clear(); }
   bool empty() const { return items.empty(); }
   void push(double key, std::uint32_t id) {
     items.emplace_back(key, id);
-    std::push_heap(items.begin(), items.end(), std::greater<>());
+    std::push_heap(items.begin(), items.end(), later);
   }
   std::pair<double, std::uint32_t> pop() {
-    std::pop_heap(items.begin(), items.end(), std::greater<>());
+    std::pop_heap(items.begin(), items.end(), later);
     auto top = items.back();
     items.pop_back();
     return top;

@@ -18,8 +18,8 @@ void Occupancy::refresh(const Grid& grid, int y0, int y1) {
   y0 = std::max(0, y0);
   y1 = std::min(h_ - 1, y1);
   for (int y = y0; y <= y1; ++y) {
-    std::uint8_t* row = &cells_[static_cast<std::size_t>(y + 1) * stride_ + 1];
-    for (int x = 0; x < w_; ++x) row[x] = grid.blocked(x, y) ? 1 : 0;
+    const auto src = grid.blocked_row(y);
+    std::copy(src.begin(), src.end(), &cells_[static_cast<std::size_t>(y + 1) * stride_ + 1]);
   }
   for (int y = y0; y <= y1; ++y) rebuild_row(y);
   for (int Y = y0; Y <= y1 + 1; ++Y) rebuild_line(Y);
@@ -28,13 +28,17 @@ void Occupancy::refresh(const Grid& grid, int y0, int y1) {
 void Occupancy::rebuild_row(int row) {
   auto& runs = runs_[static_cast<std::size_t>(row)];
   runs.clear();
-  int x = 0;
-  while (x < w_) {
-    while (x < w_ && blocked(x, row)) ++x;
-    if (x == w_) break;
-    int begin = x;
-    while (x < w_ && !blocked(x, row)) ++x;
-    runs.push_back({begin, x});
+  // A run starts at a free cell after a blocked one and ends at a blocked cell
+  // after a free one; the padded border makes both exist. Branch-free counting
+  // first, to size the row once.
+  const std::uint8_t* c = &cells_[static_cast<std::size_t>(row + 1) * stride_ + 1];  // c[-1], c[w_] are border
+  std::size_t count = 0;
+  for (int x = 0; x < w_; ++x) count += static_cast<std::size_t>(c[x - 1] & ~c[x] & 1);
+  runs.resize(count);
+  std::size_t i = 0;
+  for (int x = 0; x < w_; ++x) {
+    if (c[x - 1] && !c[x]) runs[i].begin = x;
+    if (!c[x] && c[x + 1]) runs[i++].end = x + 1;
   }
 }
 
@@ -44,11 +48,16 @@ void Occupancy::rebuild_line(int Y) {
   std::uint8_t* masks = &masks_[static_cast<std::size_t>(Y) * static_cast<std::size_t>(w_ + 1)];
   auto& p = pinches_[static_cast<std::size_t>(Y)];
   p.clear();
+  // Padded index X + 1 is cell X, index X is cell X - 1.
+  bool any_pinch = false;
   for (int X = 0; X <= w_; ++X) {
-    // Padded index X + 1 is cell X, index X is cell X - 1.
-    masks[X] = static_cast<std::uint8_t>(above[X + 1] * kQ0 | above[X] * kQ1 | below[X] * kQ2 | below[X + 1] * kQ3);
-    if (is_pinch(X, Y)) p.push_back(X);
+    const auto m = static_cast<std::uint8_t>(above[X + 1] * kQ0 | above[X] * kQ1 | below[X] * kQ2 | below[X + 1] * kQ3);
+    masks[X] = m;
+    any_pinch |= m == (kQ0 | kQ2) || m == (kQ1 | kQ3);
   }
+  if (any_pinch)
+    for (int X = 0; X <= w_; ++X)
+      if (is_pinch(X, Y)) p.push_back(X);
 }
 
 bool Occupancy::point_free(Pt p) const { return point_in_free_cells(*this, p, squeeze_); }

@@ -77,28 +77,31 @@ class Occupancy {
 /// True if the closed segment a-b lies in the closed free cells (see Occupancy).
 bool segment_free(const Occupancy& occ, Pt a, Pt b);
 
-/// Lattice points to report from a scan, per line y = Y, sorted by x.
-struct LineNodes {
-  std::vector<std::vector<std::pair<int, std::uint32_t>>> lines;  // (X, node id)
+/// Slope n / d of a ray (d >= 0 the distance across rows, n along them);
+/// d == 0 means +-infinity by the sign of n.
+struct Slope {
+  double n = 0;
+  double d = 1;
 };
 
-/// Region a scan looked at, in cell units (for invalidation after changes).
-struct ScanBox {
-  int x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+/// The rays from a root whose slopes lie between lo and hi (each bound open or
+/// closed): a cone of visibility. The default is every ray into a half-plane.
+struct Cone {
+  Slope lo{-1, 0}, hi{1, 0};
+  bool lo_open = true, hi_open = true;
 };
 
-/// Calls visit(id, X, Y) for every node of `nodes` visible from `root`
-/// (the segment root-node lies in the free cells), root itself excluded.
-/// Visible nodes are reported once each. Cost grows with the size of the
-/// boundary of the visible region, not its area.
-template <class Visit>
-ScanBox scan_visible(const Occupancy& occ, const LineNodes& nodes, Pt root, Visit&& visit);
+/// Takes cone c from root r across cell row j (dir +1 upwards, -1 downwards):
+/// appends its children to `out` and calls corner(X, Y) for the obstacle
+/// corners on their boundaries (see visibility_scan.inl).
+template <class Corner>
+void cross_strip(const Occupancy& occ, Pt r, int dir, int j, const Cone& c, Corner& corner, std::vector<Cone>& out);
 
-/// Like scan_visible, restricted to the directions in the closed wedge turning
-/// counter-clockwise from `from` to `to` (both non-zero, and
-/// less than 180 degrees apart). Nodes on the wedge's edges are reported.
-template <class Visit>
-void scan_wedge(const Occupancy& occ, const LineNodes& nodes, Pt root, Pt from, Pt to, Visit&& visit);
+/// Walks the lattice line through r along +x (dir 1) or -x (dir -1) while it is
+/// passable, calling corner(X, Y) for the lattice points passed that touch an
+/// obstacle cell.
+template <class Corner>
+void walk_line(const Occupancy& occ, Pt r, int dir, Corner& corner);
 
 template <class Cells>
 bool point_in_free_cells(const Cells& cells, Pt p, bool allow_squeeze) {

@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <random>
+
 namespace ap = autodrone::planner;
 
 TEST(FastPlanner, NodesAreConvexCornersOnly) {
@@ -14,26 +17,46 @@ TEST(FastPlanner, NodesAreConvexCornersOnly) {
   EXPECT_NEAR(r.length, 2 * std::sqrt(1.0 + 9.0), 1e-12);  // (0,0) -> (1,3) -> (4,4)
 }
 
-TEST(FastPlanner, EdgesAreBuiltLazilyAndCached) {
-  ap::Grid grid(64, 64, 1.0);
-  for (int y = 4; y < 60; y += 6)
-    for (int x = 4; x < 60; x += 6) grid.set(x, y, true);
+TEST(FastPlanner, CachedEdgesGiveTheSameAnswersAsAFreshSearch) {
+  // A corner expanded a second time gets its tangent edges cached; a planner
+  // that has answered many queries must answer like a fresh one (cones only).
+  std::mt19937_64 rng(21);
+  std::uniform_real_distribution<double> unit(0, 1);
+  int compared = 0;
+  for (int m = 0; m < 40; ++m) {
+    const int w = 8 + int(30 * unit(rng)), h = 8 + int(30 * unit(rng));
+    ap::Grid grid(w, h, 1.0);
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x)
+        if (unit(rng) < 0.3) grid.set(x, y, true);
+    for (bool squeeze : {true, false}) {
+      ap::Planner reused(grid, {ap::Method::fast, squeeze});
+      for (int q = 0; q < 40; ++q) {
+        const ap::Vec2 a(unit(rng) * w, unit(rng) * h), b(std::floor(unit(rng) * (w + 1)), std::floor(unit(rng) * (h + 1)));
+        ap::Planner fresh(grid, {ap::Method::fast, squeeze});
+        const ap::PlanResult want = fresh.plan(a, b), got = reused.plan(a, b);
+        ASSERT_EQ(got.status, want.status);
+        if (!want.found()) continue;
+        ASSERT_NEAR(got.length, want.length, 1e-9) << "map " << m << " query " << q;
+        ++compared;
+      }
+    }
+  }
+  EXPECT_GT(compared, 1000);
+}
+
+TEST(FastPlanner, SearchStaysNearTheOptimalPath) {
+  // Thousands of obstacle corners on the left; the query runs along the right.
+  ap::Grid grid(200, 200, 1.0);
+  for (int y = 1; y < 199; y += 3)
+    for (int x = 1; x < 150; x += 3) grid.set(x, y, true);
+  grid.set(180, 100, true);  // one obstacle on the straight line
   ap::Planner planner(grid);
-  // First expansion of a corner scans only its taut wedge and caches nothing;
-  // the second expansion builds and caches its full edge list.
-  const ap::PlanResult first = planner.plan({0.5, 0.5}, {63.5, 40.5});
-  ASSERT_TRUE(first.found());
-  EXPECT_EQ(first.edges, 0u);
-  const ap::PlanResult second = planner.plan({0.5, 0.5}, {63.5, 40.5});
-  EXPECT_GT(second.edges, 0u);
-  const ap::PlanResult third = planner.plan({0.5, 0.5}, {63.5, 40.5});
-  EXPECT_EQ(third.edges, second.edges);  // nothing new to build
-  EXPECT_EQ(second.length, first.length);
-  EXPECT_EQ(third.length, first.length);
-  planner.warm_up();
-  const ap::PlanResult warm = planner.plan({0.5, 0.5}, {63.5, 40.5});
-  EXPECT_GE(warm.edges, third.edges);
-  EXPECT_EQ(warm.length, first.length);
+  const ap::PlanResult r = planner.plan({180.5, 10}, {180.5, 190});
+  ASSERT_TRUE(r.found());
+  EXPECT_NEAR(r.length, std::hypot(0.5, 90.0) + 1 + std::hypot(0.5, 89.0), 1e-9);  // along a side of the one obstacle
+  EXPECT_GT(r.vertices, 3000u);
+  EXPECT_LE(r.expanded, 4u);  // the A* key keeps the search off the cluttered half
 }
 
 TEST(FastPlanner, UnreachableIsAStatus) {

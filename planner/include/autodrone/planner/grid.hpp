@@ -6,6 +6,8 @@
 
 #include <Eigen/Core>
 
+#include <span>
+
 #include <cstdint>
 #include <filesystem>
 #include <stdexcept>
@@ -76,6 +78,10 @@ class Grid {
   /// True if the cell is blocked; cells outside the map count as blocked.
   bool blocked(int x, int y) const {
     return !inside(x, y) || blocked_[index(x, y)] != 0;
+  }
+  /// Row y (0 <= y < height) as one byte per cell, 1 blocked and 0 free.
+  std::span<const std::uint8_t> blocked_row(int y) const {
+    return {blocked_.data() + static_cast<std::size_t>(y) * static_cast<std::size_t>(width_), static_cast<std::size_t>(width_)};
   }
   /// Obstacle height in metres (0 for free cells, +inf outside the map).
   double obstacle_height(int x, int y) const;

@@ -24,7 +24,7 @@ namespace autodrone::planner {
 
 enum class Method {
   paper,  ///< the paper's obstacle graph, four visibility cases, rotating sweep, Dijkstra
-  fast,   ///< sparse (tangent) visibility graph over convex corners, built lazily, A*
+  fast,   ///< any-angle A* over cones of visibility rooted at convex corners (Anya / Polyanya family)
 };
 
 enum class Status {
@@ -54,7 +54,7 @@ struct PlanResult {
   std::vector<Vec2> waypoints;    ///< S, the deflection points, D (metres)
   std::vector<double> headings_deg;  ///< heading of each leg (waypoints.size() - 1 of them)
   std::size_t vertices = 0;       ///< vertices of the graph searched (incl. S and D)
-  std::size_t edges = 0;          ///< visibility edges built so far (fast: lazily)
+  std::size_t edges = 0;          ///< visibility edges: paper, in the graph; fast, examined by this query
   std::size_t expanded = 0;       ///< nodes expanded by the search
   double build_us = 0.0;          ///< time spent building map data, incl. this query's share
   double query_us = 0.0;          ///< time of this query
@@ -69,7 +69,7 @@ struct CellChange {
 };
 
 /// A planner for one map. Not thread-safe: use one per thread (they are cheap to
-/// copy-construct from the same Grid).
+/// construct from the same Grid).
 class Planner {
  public:
   /// Builds the planner's map data for `grid` (copied; inflated by the clearance).
@@ -86,8 +86,10 @@ class Planner {
   /// the map data incrementally; returns the time taken in microseconds.
   double update(std::span<const CellChange> changes);
 
-  /// Builds all lazily built data now (fast method: every corner's visibility);
-  /// returns the time taken in microseconds.
+  /// Builds now what queries would otherwise build as they go (fast method:
+  /// every corner's tangent edges, so that no search sends cones from a corner);
+  /// returns the time taken in microseconds. Worth it for many queries on one
+  /// map; memory grows with the edges (see the README's figures).
   double warm_up();
 
   /// The grid as given (before clearance inflation).

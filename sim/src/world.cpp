@@ -88,6 +88,8 @@ namespace {
 constexpr double kGravity = 9.81;
 constexpr std::uint16_t kDroneBit0 = 1u << 8;  // drones on layer k: bit 8 + k
 constexpr int kMaxWaits = 30;                  // then take the way round
+constexpr double kDeliverSeconds = 2.0;         // at the destination, on the ground
+constexpr double kMaxHoldSeconds = 3.0;         // stopped giving way this long: step aside
 
 // Hover power of a multirotor carrying `mass_kg` in all (Dorling et al. 2017,
 // "Vehicle Routing Problems for Drone Delivery", eq. 4): P = m^1.5 sqrt(g^3 /
@@ -139,6 +141,18 @@ struct Drone {
   bool evading = false;  // flying an escape leg: not braked by the in-flight check
   bool over_base = false;  // airborne near a base this step (set with the spatial hash)
   Vec2 return_from{0, 0};  // where the way home began
+  Vec2 origin{0, 0};       // where the outbound journey began (its base)
+  double speed_cap = std::numeric_limits<double>::infinity();  // m/s, set by traffic (see give_way)
+  double held_since = -1;  // when giving way stopped it (-1: not stopped)
+  double evade_retry_at = 0;  // a failed escape search is not repeated before this time
+  double last_ahead = -1;     // when the in-flight check last stopped it
+  bool holding_for_pad = false;  // hovering near its base until the pad is free
+  int ahead_streak = 0;       // in-flight stops in quick succession
+  // What remember() last saw, to skip looking again from the same place.
+  bool remembered = false;
+  Vec2 remembered_at{0, 0};
+  std::uint64_t remembered_version = 0;
+  std::vector<int> remembered_counts;
   double energy_at_takeoff = 0;
   double busy_time = 0;
   double plan_us = 0;               // planner wall time spent making the current leg
@@ -605,6 +619,7 @@ struct World::Impl {
       d.goal = o.def.destination;
       d.stops.clear();
       d.flown = 0;
+      d.origin = d.view.position;
       d.replans = 0;
       d.energy_at_takeoff = d.view.battery_wh;
       emit(EventType::order_assigned, d.view.id, o.def.id, "", d.view.position);
@@ -642,22 +657,28 @@ struct World::Impl {
     Vec2 pos, vel;
     double hx, hy;   // half extents, m
     double speed;    // m/s, for the growing margin
+    const Drone* drone = nullptr;  // the drone it is, if it is one
   };
   // The result is a buffer reused by the next call: copy it to keep it across one.
-  const std::vector<Mover>& movers_for(const Drone& self, double altitude, double range) const {
+  // include_close: also the drones already closer than twice the clearance
+  // radius (left out for planning, which could not start otherwise).
+  const std::vector<Mover>& movers_for(const Drone& self, double altitude, double range, bool include_close = false) const {
     thread_local std::vector<Mover> out;  // reused: called several times a step per drone
     out.clear();
     for (const Moving& m : moving)
       if (m.def.height > altitude) out.push_back({m.pos, m.vel, m.def.width / 2, m.def.depth / 2, m.def.speed});
     near(self.view.position, range, [&](const Drone& o) {
-      if (o.view.id == self.view.id || (o.view.position - self.view.position).norm() <= 2 * (sc.drone.radius + sc.clearance)) return;
+      if (o.view.id == self.view.id) return;
+      if (!include_close && (o.view.position - self.view.position).norm() <= 2 * (sc.drone.radius + sc.clearance)) return;
       // A drone climbing or descending holds its column at every altitude, and
-      // so does one in the air over a base: it is about to go through them all.
+      // so does the one in the air over a base that holds its pad: it is about
+      // to go through them all. (Drones waiting for the pad are only hovering:
+      // were they columns, the pad's holder could never reach it.)
       const Phase ph = o.view.phase;
       const bool vertical = ph == Phase::takeoff || ph == Phase::land || ph == Phase::descend || ph == Phase::deliver || ph == Phase::climb ||
-                            (o.body->IsEnabled() && o.over_base);
+                            (o.body->IsEnabled() && o.over_base && pad_owner[static_cast<std::size_t>(o.view.base)] == o.view.id);
       if ((o.body->IsEnabled() && o.view.altitude == altitude) || vertical)
-        out.push_back({o.view.position, o.view.velocity, sc.drone.radius, sc.drone.radius, o.view.velocity.norm()});
+        out.push_back({o.view.position, o.view.velocity, sc.drone.radius, sc.drone.radius, o.view.velocity.norm(), &o});
     });
     return out;
   }
@@ -852,9 +873,14 @@ struct World::Impl {
                             (climb_power_w(mass(d), sc.drone.climb_rate) * 2 * sc.layers.back() / sc.drone.climb_rate) / 3600;
     if (d.view.battery_wh >= generous + sc.drone.reserve * sc.drone.battery_wh) return false;
     planner::Planner& mem = memory(d, static_cast<std::size_t>(d.layer));
-    const planner::PlanResult out = timed_plan(mem, d.view.position, d.goal), back = timed_plan(mem, d.goal, home);
+    const planner::PlanResult out = timed_plan(mem, d.view.position, d.goal);
     const double out_m = out.found() ? out.length : (d.goal - d.view.position).norm();
-    const double back_m = back.found() ? back.length : 1.4 * (home - d.goal).norm();
+    // The way back is bounded by the way known to be free: retracing the way
+    // out and the way flown so far (then on to the base, if it changed). A
+    // way home through the memory could be shorter, but the memory takes what
+    // it has not seen as free, so it may not exist. Checked at every stop,
+    // this bound keeps the retrace home affordable the whole way.
+    const double back_m = out_m + d.flown + (home - d.origin).norm();
     const double alt = d.view.altitude;
     const double need = flight_wh(out_m, mass(d)) + flight_wh(back_m, sc.drone.empty_mass) +
                         (hover_power_w(mass(d)) * (alt / sc.drone.descent_rate + 2.0) +
@@ -903,6 +929,35 @@ struct World::Impl {
     return true;
   }
 
+  // Another airborne drone is on `layer` next to d, or will pass it within the
+  // next seconds (at its current velocity), or a moving obstacle that reaches
+  // that high can get there: a drone changing to that layer at a stop would
+  // appear beside it, since the change takes no ground distance.
+  bool layer_taken_here(const Drone& d, std::size_t layer) const {
+    const double guard = 2 * (sc.drone.radius + sc.clearance) + 2.0, horizon = 4.0;
+    bool taken = false;
+    // A moving obstacle taller than the layer, within reach in those seconds.
+    for (const Moving& m : moving) {
+      if (m.def.height <= sc.layers[layer]) continue;
+      const double reach = guard + m.def.speed * horizon;
+      if (std::abs(d.view.position.x() - m.pos.x()) < m.def.width / 2 + reach && std::abs(d.view.position.y() - m.pos.y()) < m.def.depth / 2 + reach)
+        return true;
+    }
+    near(d.view.position, guard + horizon * sc.drone.cruise_speed, [&](const Drone& o) {
+      if (taken || o.view.id == d.view.id || !o.body->IsEnabled() || o.layer != static_cast<int>(layer)) return;
+      const Vec2 rel = o.view.position - d.view.position, v = o.view.velocity;
+      const double vv = v.squaredNorm(), t = vv > 0 ? std::clamp(-rel.dot(v) / vv, 0.0, horizon) : 0.0;
+      if ((rel + v * t).norm() < guard) taken = true;
+    });
+    return taken;
+  }
+  // A layer d may take at this stop: its own, or one it is not stuck on and
+  // no other drone holds here.
+  bool layer_open(const Drone& d, std::size_t layer) const {
+    if (!can_start(d, sc.layers[layer])) return false;
+    return static_cast<int>(layer) == d.layer || !layer_taken_here(d, layer);
+  }
+
   // What the drone has perceived, per layer, as the grid of a planner over the
   // whole map: cells it has not seen are free (the free-space assumption),
   // cells it has seen hold what it saw, updated in place at every stop.
@@ -920,6 +975,10 @@ struct World::Impl {
   // Updates the drone's memory from its window, and returns the number of
   // static obstacle cells it sees on each layer (for the paper's heuristic).
   std::vector<int> remember(Drone& d) {
+    // Looking again from the same place at the same static world (a drone
+    // waiting) adds nothing to the memory: memories only ever take the truth,
+    // so a shared one cannot have drifted from it meanwhile.
+    if (d.remembered && d.remembered_at == d.view.position && d.remembered_version == map_version) return d.remembered_counts;
     const WindowCells wc = window_cells(d.view.position);
     const std::size_t layers = sc.layers.size();
     std::vector<const planner::Grid*> mem(layers);
@@ -939,6 +998,10 @@ struct World::Impl {
       }
     }
     for (std::size_t l = 0; l < layers; ++l) memory(d, l).update(changes[l]);
+    d.remembered = true;
+    d.remembered_at = d.view.position;
+    d.remembered_version = map_version;
+    d.remembered_counts = counts;
     return counts;
   }
 
@@ -997,9 +1060,17 @@ struct World::Impl {
     return leg.waypoints;
   }
 
+  // How long a waiting drone hovers before it looks again: the perception
+  // time, growing to four times it over a long wait (a queue for a pad moves
+  // slowly, and every look is a plan). Hover checks still run meanwhile.
+  double wait_seconds(const Drone& d) const { return sc.perception_time * (1.0 + std::min(d.waits, 12) / 4.0); }
+
   // At a stop (or after takeoff): remember what it sees, choose the layer,
   // plan the next leg.
   void perceive_and_plan(Drone& d) {
+    // A mover about to reach it comes first: the planner keeps the drone's own
+    // surroundings open (it must be able to start), so it would not steer clear.
+    if (d.body->IsEnabled() && hover_threatened(d) && evade(d)) return;
     const double clock_at_start = plan_clock_us;
     if (d.outbound && must_turn_back(d)) turn_back(d, "battery low: returning to base");
     const std::vector<int> counts = remember(d);
@@ -1008,14 +1079,14 @@ struct World::Impl {
       // The paper's heuristic: the altitude whose window has the fewest obstacle cells.
       int best_cells = -1;
       for (std::size_t k = 0; k < sc.layers.size(); ++k) {
-        if (!can_start(d, sc.layers[k])) continue;  // it cannot change to a layer it would be stuck on
+        if (!layer_open(d, k)) continue;  // stuck there, or another drone is there
         if (best_cells < 0 || counts[k] < best_cells) { best_cells = counts[k]; layer = static_cast<int>(k); }
       }
     } else {
       // The alternative: the shortest way on every layer, with the climb.
       double best = std::numeric_limits<double>::infinity();
       for (std::size_t k = 0; k < sc.layers.size(); ++k) {
-        if (!can_start(d, sc.layers[k])) continue;
+        if (!layer_open(d, k)) continue;
         const planner::PlanResult r = timed_plan(memory(d, k), d.view.position, d.goal);
         if (!r.found()) continue;
         const double len = r.length + std::abs(sc.layers[k] - d.view.altitude) * sc.drone.cruise_speed / sc.drone.climb_rate;
@@ -1035,7 +1106,7 @@ struct World::Impl {
       // look again rather than wander off.
       ++d.waits;
       emit(EventType::replanned, d.view.id, d.view.order, "waiting for a moving obstacle", d.view.position);
-      start_phase(d, Phase::perceive, sc.perception_time);
+      start_phase(d, Phase::perceive, wait_seconds(d));
       return;
     }
     if (!legs) {
@@ -1043,6 +1114,20 @@ struct World::Impl {
       const Window w = perceive(d, sc.layers[static_cast<std::size_t>(layer)]);
       std::string why2;
       legs = plan_in_window(d, w, final_leg, why2);
+      if (!legs && static_ok) {
+        // Only movers (other drones, moving obstacles) are in the way, and
+        // they move on: keep hovering rather than give the drone up. On the
+        // way out it gives the order up after a long wait (the way home is
+        // then planned afresh, as any other).
+        if (d.outbound && ++d.waits > 4 * kMaxWaits) {
+          turn_back(d, "way blocked by traffic");
+          d.waits = 0;
+        } else {
+          emit(EventType::replanned, d.view.id, d.view.order, "waiting for a moving obstacle", d.view.position);
+        }
+        start_phase(d, Phase::perceive, wait_seconds(d));
+        return;
+      }
       if (!legs) { fail(d, why.empty() ? why2 : why); return; }
     }
     ++layer_choices[static_cast<std::size_t>(layer)];
@@ -1073,7 +1158,8 @@ struct World::Impl {
     const double v = sc.drone.cruise_speed, step_t = 0.25;
     Vec2 at = d.view.position;
     std::size_t k = d.leg;
-    for (double t = step_t; t <= 3.0 && k < d.legs.size(); t += step_t) {
+    // Past the end of the leg it hovers there (at a stop it waits in place).
+    for (double t = step_t; t <= 3.0; t += step_t) {
       double left = v * step_t;
       while (k < d.legs.size() && left > 0) {
         const double len = (d.legs[k] - at).norm();
@@ -1104,8 +1190,10 @@ struct World::Impl {
     }
     return false;
   }
-  bool evade(Drone& d) {
-    const std::vector<Mover> ms = movers_for(d, d.view.altitude, 6 * sc.drone.cruise_speed);  // a copy: perceive() refills the buffer
+  bool evade(Drone& d, const char* why = "evading a moving obstacle") {
+    // No way out a moment ago: the search is costly, and nothing changes fast.
+    if (now < d.evade_retry_at) return false;
+    const std::vector<Mover> ms = movers_for(d, d.view.altitude, 6 * sc.drone.cruise_speed, true);  // a copy: perceive() refills the buffer
     const Window w = perceive(d, d.view.altitude, false);
     const planner::Grid free_space = w.grid.inflated(sc.drone.radius + sc.clearance);
     const double r = sc.drone.radius + sc.clearance, a = sc.drone.acceleration, vmax = sc.drone.cruise_speed;
@@ -1119,28 +1207,130 @@ struct World::Impl {
         if (!planner::path_is_free(free_space, seg, true)) continue;
         // The closest the manoeuvre comes to any mover over the next 8 s: the
         // drone accelerates along the leg, then hovers at its end.
+        // An escape that keeps its separation from every drone goes before
+        // one that does not; among those, the one farthest from everything.
         double worst = std::numeric_limits<double>::infinity();
+        bool keeps_separation = true;
         for (double t = 0; t <= 8.0; t += 0.25) {
           const double travelled = std::min(dist, t < vmax / a ? 0.5 * a * t * t : vmax * vmax / (2 * a) + vmax * (t - vmax / a));
           const Vec2 at = d.view.position + travelled * dir;
           for (const Mover& m : ms) {
-            const Vec2 c = m.pos + m.vel * t;
+            const Vec2 c = m.drone ? drone_position_after(*m.drone, t) : m.pos + m.vel * t;
             const double gx = std::max(0.0, std::abs(at.x() - c.x()) - m.hx), gy = std::max(0.0, std::abs(at.y() - c.y()) - m.hy);
             worst = std::min(worst, std::hypot(gx, gy) - r);
+            if (m.drone && t > 0 && (at - c).norm() < separation_guard()) keeps_separation = false;
           }
         }
-        if (worst > best) { best = worst; target = q; }
+        const double score = keeps_separation ? worst : worst - 1e6;
+        if (score > best) { best = score; target = q; }
       }
-    if (target == d.view.position) return false;
+    if (target == d.view.position) {
+      d.evade_retry_at = now + 1.0;
+      return false;
+    }
     d.legs = {d.view.position, target};
     d.plan_us = 0;
     ++d.plan_version;
     d.leg = 1;
     d.final_leg = false;
     d.evading = true;
-    emit(EventType::replanned, d.view.id, d.view.order, "evading a moving obstacle", target);
+    emit(EventType::replanned, d.view.id, d.view.order, why, target);
     start_phase(d, Phase::cruise, 0);
     return true;
+  }
+
+  // Where drone o will be after t seconds if it flies its current leg as
+  // planned: speeding up to cruise (or holding its speed while it gives way)
+  // and stopping at the leg's end. Traffic is predicted by the legs drones
+  // fly, which the fleet shares, not by straight lines: a drone bound for a
+  // stop nearby stops there.
+  Vec2 drone_position_after(const Drone& o, double t) const {
+    if (o.view.phase != Phase::cruise || o.leg >= o.legs.size()) return o.view.position;
+    const double v0 = o.view.velocity.norm(), vc = std::isfinite(o.speed_cap) ? v0 : sc.drone.cruise_speed, a = sc.drone.acceleration;
+    double left;
+    if (v0 >= vc) left = v0 * t;
+    else {
+      const double tc = (vc - v0) / a;
+      left = t <= tc ? v0 * t + 0.5 * a * t * t : v0 * tc + 0.5 * a * tc * tc + vc * (t - tc);
+    }
+    Vec2 at = o.view.position;
+    for (std::size_t k = o.leg; k < o.legs.size(); ++k) {
+      const double len = (o.legs[k] - at).norm();
+      if (len >= left) return len > 0 ? at + (o.legs[k] - at) * (left / len) : at;
+      left -= len;
+      at = o.legs[k];
+    }
+    return at;
+  }
+
+  // Distance two drones keep when they can: their separation plus a margin.
+  double separation_guard() const { return 2 * sc.drone.radius + sc.clearance + 0.75; }
+
+  // Hardest braking a drone does to give way, m/s^2.
+  double brake_decel() const { return 2 * sc.drone.acceleration; }
+
+  // Tactical separation, beyond the paper: a cruising drone gives way to the
+  // drones it would otherwise come too close to within the time it needs to
+  // stop plus 2 s. It gives way to a drone that is hovering (perceiving,
+  // waiting) or has slowed to give way itself, and to a cruising drone with a
+  // lower id: a fixed right of way, so two drones never both wait for the
+  // other. Giving way is slowing along its own path, which stays obstacle-free;
+  // a drone that has to stop for another standing in its way is then caught by
+  // the in-flight check and replans round it. Sets d.speed_cap (infinite: no
+  // one to give way to).
+  void give_way(Drone& d) {
+    d.speed_cap = std::numeric_limits<double>::infinity();
+    if (d.evading || d.leg >= d.legs.size()) return;  // an escape from a mover goes first
+    const Vec2 pa = d.view.position, to = d.legs[d.leg] - pa;
+    if (to.norm() < 1e-6) return;
+    const Vec2 u = to / to.norm();
+    const double sa = d.view.velocity.norm(), vmax = sc.drone.cruise_speed, bd = brake_decel();
+    const double guard = separation_guard();
+    const double horizon = std::max(sa, vmax) / bd + 2.0;
+    // The drone's way along u over the horizon if it now brakes to `target`
+    // (or, for target > its speed, speeds up to it).
+    auto travelled = [&](double target, double t) {
+      const double rate = target < sa ? -bd : sc.drone.acceleration;
+      const double tc = std::abs(target - sa) / (target < sa ? bd : sc.drone.acceleration);
+      if (t <= tc) return sa * t + 0.5 * rate * t * t;
+      return sa * tc + 0.5 * rate * tc * tc + target * (t - tc);
+    };
+    const double keep = std::min(vmax, std::max(sa, sa + sc.drone.acceleration * 0.5));
+    const double range = guard + (vmax + keep) * horizon;
+    // The drones d gives way to that it may meet, and whether d keeps only a
+    // stopping distance from one (one that gives way to d could still stop
+    // dead in its way, as the in-flight check stops a drone).
+    std::vector<std::pair<const Drone*, bool>> rivals;
+    near(pa, range, [&](const Drone& o) {
+      if (o.view.id == d.view.id || !o.body->IsEnabled() || o.layer != d.layer) return;
+      const bool o_holds = o.view.phase != Phase::cruise || o.evading || o.speed_cap < 0.5 || o.view.velocity.norm() < 0.5;
+      const bool may_stop = !o_holds && o.view.id > d.view.id;  // it gives way to d
+      // Cheap filter: the closest approach at constant velocities, with room for braking.
+      const Vec2 p = o.view.position - pa, w = (may_stop ? Vec2(0, 0) : o.view.velocity) - u * keep;
+      const double ww = w.squaredNorm(), t = ww > 0 ? std::clamp(-p.dot(w) / ww, 0.0, horizon) : 0.0;
+      if ((p + w * t).norm() < guard + keep * keep / (2 * bd) + 1.0) rivals.emplace_back(&o, may_stop);
+    });
+    if (rivals.empty()) return;
+    auto clear_at = [&](double target) {
+      for (double t = 0; t <= horizon + 1e-9; t += 0.25) {
+        const Vec2 a = pa + u * travelled(target, t);
+        for (const auto& [o, may_stop] : rivals) {
+          const Vec2 b = may_stop ? o->view.position : drone_position_after(*o, t);
+          if ((a - b).norm() < guard) {
+            // Already this close and not closing: leaving is allowed.
+            if ((t == 0 || may_stop) && (o->view.position - pa).dot(u * target - (may_stop ? Vec2(0, 0) : o->view.velocity)) <= 0) continue;
+            return false;
+          }
+        }
+      }
+      return true;
+    };
+    for (double target : {keep, 0.5 * sa, 0.0})
+      if (clear_at(target)) {
+        if (target < keep) d.speed_cap = target;
+        return;
+      }
+    d.speed_cap = 0.0;
   }
 
   // Flight controller: toward the next waypoint at cruise speed, slowing for
@@ -1148,18 +1338,21 @@ struct World::Impl {
   void fly(Drone& d) {
     const b2Vec2 bp = d.body->GetPosition();
     const Vec2 pos(bp.x, bp.y);
-    if (!d.outbound) {
+    if (!d.outbound && !d.evading) {
       // Coming home (a stop near the base included): take the pad, or hover
-      // outside its surroundings until it is free.
+      // outside its surroundings until it is free. (An escape from a mover
+      // is flown first.)
       const auto b = static_cast<std::size_t>(d.view.base);
       if ((pos - sc.bases[b].position).norm() < pad_hold_radius()) {
         if (pad_owner[b] < 0) pad_owner[b] = d.view.id;
         if (pad_owner[b] != d.view.id) {
           d.body->SetLinearVelocity(b2Vec2(0, 0));
+          d.holding_for_pad = true;
           return;
         }
       }
     }
+    d.holding_for_pad = false;
     const Vec2 wp = d.legs[d.leg];
     const Vec2 to = wp - pos;
     const double dist = to.norm();
@@ -1183,6 +1376,8 @@ struct World::Impl {
     }
     const double a = sc.drone.acceleration;
     double v = std::min({sc.drone.cruise_speed, std::sqrt(v_turn * v_turn + 2 * a * dist), speed + a * dt, dist / dt});
+    // Giving way to traffic: down to the cap, braking no harder than it can.
+    if (v > d.speed_cap) v = std::max(d.speed_cap, std::min(v, speed - brake_decel() * dt));
     const Vec2 vel = to / dist * v;
     d.body->SetLinearVelocity(b2Vec2(static_cast<float>(vel.x()), static_cast<float>(vel.y())));
   }
@@ -1196,8 +1391,58 @@ struct World::Impl {
       start_phase(d, Phase::perceive, sc.perception_time);
       return;
     }
-    if (d.outbound) start_phase(d, Phase::descend, d.view.altitude / sc.drone.descent_rate);
-    else start_phase(d, Phase::land, d.view.altitude / sc.drone.descent_rate);
+    // Going down (and, to deliver, up again) the drone passes every altitude
+    // under its layer and cannot step aside: it waits, hovering, until no
+    // moving obstacle will come to its column in that time.
+    const double down = d.view.altitude / sc.drone.descent_rate;
+    const double vertical = d.outbound ? down + kDeliverSeconds + d.view.altitude / sc.drone.climb_rate : down;
+    if (!column_clear(d, vertical)) {
+      emit(EventType::replanned, d.view.id, d.view.order, "waiting for a moving obstacle to clear the way down", d.view.position);
+      start_phase(d, Phase::perceive, sc.perception_time);
+      return;
+    }
+    if (d.outbound) start_phase(d, Phase::descend, down);
+    else start_phase(d, Phase::land, down);
+  }
+
+  // Where mover m will be after t seconds on its route. A moving obstacle's
+  // route is published, as a crane's operating area is (a NOTAM), so this is
+  // known; perception and the in-flight checks still see only where a mover
+  // is and how fast it goes.
+  Vec2 route_position_after(const Moving& m, double t) const {
+    Vec2 pos = m.pos;
+    std::size_t next = m.next;
+    int direction = m.direction;
+    double left = m.def.speed * t;
+    const std::size_t n = m.def.route.size();
+    for (int guard = 0; left > 0 && m.def.speed > 0 && guard < 10000; ++guard) {
+      const Vec2 target = m.def.route[next];
+      const double dist = (target - pos).norm();
+      if (dist > left) return pos + (target - pos) * (left / dist);
+      left -= dist;
+      pos = target;
+      if (m.def.loop) next = (next + 1) % n;
+      else {
+        if ((direction > 0 && next + 1 == n) || (direction < 0 && next == 0)) direction = -direction;
+        next = static_cast<std::size_t>(static_cast<int>(next) + direction);
+      }
+    }
+    return pos;
+  }
+  // No moving obstacle comes within the clearance (plus a metre) of the
+  // drone's column over the next `seconds`, following its published route.
+  bool column_clear(const Drone& d, double seconds) const {
+    const Vec2 c = d.view.position;
+    const double margin = sc.drone.radius + sc.clearance + 1.0;
+    for (const Moving& m : moving) {
+      const double hx = m.def.width / 2 + margin, hy = m.def.depth / 2 + margin;
+      if ((m.pos - c).norm() > m.def.speed * seconds + std::hypot(hx, hy)) continue;  // cannot get there
+      for (double t = 0; t <= seconds + 0.25; t += 0.25) {
+        const Vec2 q = route_position_after(m, t);
+        if (std::abs(q.x() - c.x()) < hx && std::abs(q.y() - c.y()) < hy) return false;
+      }
+    }
+    return true;
   }
 
   // Records a completed journey with its ratio to the optimum with full
@@ -1230,12 +1475,14 @@ struct World::Impl {
   void timed_phase_done(Drone& d) {
     switch (d.view.phase) {
       case Phase::takeoff:
+        // Coming up into a layer beside a drone that is there: climb on slowly.
+        if (layer_taken_here(d, 0)) { d.phase_until = now + 1.0; break; }
         d.view.altitude = sc.layers[0];
         set_layer(d, 0);
         start_phase(d, Phase::perceive, sc.perception_time);
         break;
       case Phase::perceive: perceive_and_plan(d); break;
-      case Phase::descend: start_phase(d, Phase::deliver, 2.0); break;
+      case Phase::descend: start_phase(d, Phase::deliver, kDeliverSeconds); break;
       case Phase::deliver:
         finish_order(d);
         d.view.payload = 0;
@@ -1243,6 +1490,7 @@ struct World::Impl {
         start_phase(d, Phase::climb, d.view.altitude / sc.drone.climb_rate);
         break;
       case Phase::climb:
+        if (layer_taken_here(d, static_cast<std::size_t>(d.layer))) { d.phase_until = now + 1.0; break; }
         head_home(d);
         start_phase(d, Phase::perceive, sc.perception_time);
         break;
@@ -1445,12 +1693,30 @@ struct World::Impl {
     const bool anything_moves = !moving.empty() || drones.size() > 1;
     for (Drone& d : drones) {
       const bool check = anything_moves && (step_count + static_cast<std::uint64_t>(d.view.id)) % check_every == 0;
-      if (d.view.phase == Phase::cruise && !d.evading && check && threatened(d)) {
+      if (d.view.phase == Phase::cruise && d.holding_for_pad && check && hover_threatened(d) && evade(d)) {
+        // Hovering for the pad, it is a hovering drone: out of a mover's way.
+        d.holding_for_pad = false;
+      } else if (d.view.phase == Phase::cruise && !d.evading && check && threatened(d)) {
         d.body->SetLinearVelocity(b2Vec2(0, 0));
         emit(EventType::replanned, d.view.id, d.view.order, "moving obstacle ahead", d.view.position);
-        start_phase(d, Phase::perceive, 0.0);
+        // Replanned at once, unless the last few plans met the same threat
+        // straight away (the planner keeps the drone's surroundings open, so
+        // it can plan through a mover close by): then it hovers and looks later.
+        d.ahead_streak = now - d.last_ahead < 0.5 ? d.ahead_streak + 1 : 1;
+        d.last_ahead = now;
+        start_phase(d, Phase::perceive, d.ahead_streak >= 3 ? wait_seconds(d) : 0.0);
         d.body->SetEnabled(true);
       } else if (d.view.phase == Phase::cruise) {
+        // Re-checked every step while giving way, so that it goes on as soon as it may.
+        if (check || std::isfinite(d.speed_cap)) give_way(d);
+        if (d.speed_cap > 0) d.held_since = -1;
+        else if (d.held_since < 0) d.held_since = now;
+        // Stopped for others for long: they may be waiting for it in turn
+        // (each in the other's way). It steps aside and plans afresh.
+        if (d.held_since >= 0 && now - d.held_since > kMaxHoldSeconds && evade(d, "evading: held up by traffic")) {
+          d.held_since = -1;
+          continue;
+        }
         fly(d);
       } else if (d.view.phase == Phase::perceive && d.body->IsEnabled() && check && hover_threatened(d) && evade(d)) {
         // moved out of the way; it perceives again where it stops

@@ -303,6 +303,31 @@ orders:
   EXPECT_NEAR(m.per_order[0].distance_m, 180.0, 0.5);  // straight over the wall
 }
 
+TEST(World, DenseTrafficOnOneLayerKeepsSeparation) {
+  // 24 drones from four corner bases on a single layer, orders everywhere: the
+  // ways cross all the time. Drones give way by a fixed right of way, wait for
+  // one another where the way is taken, and none is given up for it.
+  sim::World w(scenario(R"(
+seed: 5
+world: {width: 160, height: 160, cell: 2}
+map: {polygons: []}
+bases:
+  - {position: [20, 20], drones: 6}
+  - {position: [140, 140], drones: 6}
+  - {position: [20, 140], drones: 6}
+  - {position: [140, 20], drones: 6}
+perception: {radius: 60, time: 1}
+layers: [30]
+order_stream: {count: 150, rate_per_hour: 6000, payload: [0.2, 1.0]}
+)"));
+  const std::string log = run(w);
+  const sim::Metrics m = w.metrics();
+  EXPECT_EQ(m.delivered, 150);
+  EXPECT_EQ(m.failures, 0);
+  EXPECT_EQ(m.collisions, 0);
+  EXPECT_EQ(m.separation_losses, 0);
+}
+
 TEST(World, TurnsBackWhenTheDestinationTurnsOutUnreachable) {
   // After takeoff a tall ring closes round the destination.
   sim::World w(scenario(R"(
@@ -328,25 +353,30 @@ events:
 }
 
 TEST(World, TurnsBackBeforeTheBatteryRunsOut) {
-  // After takeoff a wall appears that only a long detour passes: the battery
-  // covers the estimate of the straight way, not the detour.
-  sim::World w(scenario(R"(
+  // After takeoff a wall appears that only a long detour passes, round its far
+  // end: the battery covers the estimate of the straight way, not the detour.
+  // The memory takes the unseen end of the wall near the base as free, so a
+  // way home through it looks short; the drone must not trust it.
+  for (int battery : {60, 70, 80}) {
+    sim::World w(scenario(R"(
 world: {width: 400, height: 1200, cell: 4}
 map: {polygons: []}
 bases:
   - {position: [20, 100]}
-drone: {battery_wh: 80}
+drone: {battery_wh: )" + std::to_string(battery) + R"(}
 perception: {radius: 80, time: 2}
 orders:
   - {id: far, to: [380, 100]}
 events:
   - {time: 1, add_obstacle: {box: [196, 0, 204, 1150], height: 100}}
 )"));
-  const std::string log = run(w);
-  const sim::Metrics m = w.metrics();
-  EXPECT_EQ(m.failures, 0) << log.substr(log.size() > 1500 ? log.size() - 1500 : 0);
-  ASSERT_EQ(m.rejected, 1) << log.substr(log.size() > 1500 ? log.size() - 1500 : 0);
-  EXPECT_EQ(m.per_order[0].reason, "aborted: battery low: returning to base");
-  EXPECT_EQ(count(log, "\"returned\""), 1u);
-  for (const sim::DroneView& d : w.drones()) EXPECT_GT(d.battery_wh, 0.0);
+    const std::string log = run(w);
+    const sim::Metrics m = w.metrics();
+    const std::string tail = log.substr(log.size() > 1500 ? log.size() - 1500 : 0);
+    EXPECT_EQ(m.failures, 0) << battery << " Wh\n" << tail;
+    ASSERT_EQ(m.rejected, 1) << battery << " Wh\n" << tail;
+    EXPECT_EQ(m.per_order[0].reason, "aborted: battery low: returning to base");
+    EXPECT_EQ(count(log, "\"returned\""), 1u);
+    for (const sim::DroneView& d : w.drones()) EXPECT_GT(d.battery_wh, 0.0) << battery << " Wh";
+  }
 }

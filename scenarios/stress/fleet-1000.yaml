@@ -1,9 +1,9 @@
 # Stress: 1 000 drones and 10 000 orders over an hour on the benchmark city (2 km x 2 km,
 # 20 % obstacles 10-120 m tall, 20 cranes, 3 layers, a base per 10 drones). Written by
 # autodrone-bench-sim --drones 1000 --seconds 3600 --write-scenario, with end_time raised.
-# What must hold: every order delivered or rejected with a reason, at least 10x real
-# time, memory under 2 GB. Not yet held, and so not asserted: 0 collisions and 0 losses
-# of separation (about a dozen collisions remain at this density; see README).
+# What must hold: every order delivered or rejected with a reason, nobody hit, no two
+# drones closer than their separation, at least 10x real time, memory under 2 GB.
+# One launch pad per base: returning drones queue for it, and most waits are that.
 name: stress-fleet-1000
 seed: 17
 end_time: 14400
@@ -793,4 +793,4 @@ moving_obstacles:
   - {name: crane18, size: [4, 16], height: 150, route: [[811.3593499, 390.6580569], [775.7460816, 339.9599585]], speed: 1.5}
   - {name: crane19, size: [4, 16], height: 150, route: [[469.5561768, 456.6487769], [414.4576626, 481.5308937]], speed: 1.5}
 order_stream: {count: 10000, rate_per_hour: 10000}
-expect: {all_settled: true, min_delivered: 9500, min_real_time_factor: 10, max_memory_mb: 2000}
+expect: {all_settled: true, min_delivered: 9500, max_collisions: 0, max_separation_losses: 0, min_real_time_factor: 10, max_memory_mb: 2000}

@@ -1,8 +1,8 @@
 # Stress: the city (see delivery/city.yaml) under timed failures: three drones fail in
 # flight, the south-east base closes for an hour (its drones in the air go home to the
 # nearest open base; it launches nothing), and two areas are closed to all flights.
-# Every order must be delivered or rejected with its reason, nobody hit, and no two
-# drones closer than their separation.
+# Every order must be delivered or rejected with its reason, nobody hit, no two drones
+# closer than their separation, at least 20x real time, memory under 2 GB.
 name: stress-failures
 seed: 11
 end_time: 14400
@@ -581,4 +581,4 @@ events:
   - {time: 1200, add_obstacle: {box: [600, 600, 840, 840], height: 1000}}
   - {time: 3600, remove_obstacle: {box: [600, 600, 840, 840]}}
   - {time: 2000, add_obstacle: {box: [1300, 1100, 1420, 1500], height: 1000}}
-expect: {all_settled: true, min_delivered: 450, max_collisions: 0, max_separation_losses: 0}
+expect: {all_settled: true, min_delivered: 450, max_collisions: 0, max_separation_losses: 0, min_real_time_factor: 20, max_memory_mb: 2000}

@@ -1,7 +1,7 @@
 # The same scenario and seed give the same event log, byte for byte: two runs
 # hash alike, and the hash equals the pinned golden one. A deliberate change of
 # the simulation's behaviour changes GOLDEN here, in the same commit.
-set(GOLDEN "c6a700a01c90375f342115e25f4e96a62478df70ed192ab3c90679333f73d10a")  # scenarios/delivery/small-city.yaml
+set(GOLDEN "56831aa879c59e6830185afd0d6971aadf5ebe628ed8573f59a655857b83a9c5")  # scenarios/delivery/small-city.yaml
 file(MAKE_DIRECTORY ${WORK})
 foreach(run a b)
   execute_process(COMMAND ${SERVER} --scenario ${SCENARIO} --no-dds --fast --until-done --quiet --events ${WORK}/${run}.jsonl

@@ -1405,6 +1405,18 @@ struct World::Impl {
     else start_phase(d, Phase::land, down);
   }
 
+  // The waypoint a mover heads for once it reaches waypoint `next`: round a
+  // loop, or back and forth, turning round at either end.
+  static void next_waypoint(const MovingObstacleDef& def, std::size_t& next, int& direction) {
+    const std::size_t n = def.route.size();
+    if (def.loop) {
+      next = (next + 1) % n;
+      return;
+    }
+    if ((direction > 0 && next + 1 == n) || (direction < 0 && next == 0)) direction = -direction;
+    next = static_cast<std::size_t>(static_cast<int>(next) + direction);
+  }
+
   // Where mover m will be after t seconds on its route. A moving obstacle's
   // route is published, as a crane's operating area is (a NOTAM), so this is
   // known; perception and the in-flight checks still see only where a mover
@@ -1414,18 +1426,13 @@ struct World::Impl {
     std::size_t next = m.next;
     int direction = m.direction;
     double left = m.def.speed * t;
-    const std::size_t n = m.def.route.size();
     for (int guard = 0; left > 0 && m.def.speed > 0 && guard < 10000; ++guard) {
       const Vec2 target = m.def.route[next];
       const double dist = (target - pos).norm();
       if (dist > left) return pos + (target - pos) * (left / dist);
       left -= dist;
       pos = target;
-      if (m.def.loop) next = (next + 1) % n;
-      else {
-        if ((direction > 0 && next + 1 == n) || (direction < 0 && next == 0)) direction = -direction;
-        next = static_cast<std::size_t>(static_cast<int>(next) + direction);
-      }
+      next_waypoint(m.def, next, direction);
     }
     return pos;
   }
@@ -1533,12 +1540,7 @@ struct World::Impl {
       double dist = to.norm();
       if (dist <= m.def.speed * dt) {
         m.pos = target;
-        const std::size_t n = m.def.route.size();
-        if (m.def.loop) m.next = (m.next + 1) % n;
-        else {
-          if ((m.direction > 0 && m.next + 1 == n) || (m.direction < 0 && m.next == 0)) m.direction = -m.direction;
-          m.next = static_cast<std::size_t>(static_cast<int>(m.next) + m.direction);
-        }
+        next_waypoint(m.def, m.next, m.direction);
         m.body->SetTransform(b2Vec2(static_cast<float>(m.pos.x()), static_cast<float>(m.pos.y())), 0);
         m.body->SetLinearVelocity(b2Vec2(0, 0));
         m.vel = {0, 0};

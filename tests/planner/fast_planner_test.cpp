@@ -1,4 +1,5 @@
 #include "autodrone/planner/planner.hpp"
+#include "reference.hpp"
 
 #include <gtest/gtest.h>
 
@@ -25,10 +26,7 @@ TEST(FastPlanner, CachedEdgesGiveTheSameAnswersAsAFreshSearch) {
   int compared = 0;
   for (int m = 0; m < 40; ++m) {
     const int w = 8 + int(30 * unit(rng)), h = 8 + int(30 * unit(rng));
-    ap::Grid grid(w, h, 1.0);
-    for (int y = 0; y < h; ++y)
-      for (int x = 0; x < w; ++x)
-        if (unit(rng) < 0.3) grid.set(x, y, true);
+    const ap::Grid grid = reference::random_grid(rng, w, h, 0.3);
     for (bool squeeze : {true, false}) {
       ap::Planner reused(grid, {ap::Method::fast, squeeze});
       for (int q = 0; q < 40; ++q) {

@@ -40,7 +40,8 @@ wait_until() {
     sleep 0.2
   done
 }
-ctl() { "$BIN/autodrone-ctl" --domain "$DOMAIN" "$@"; }
+# Generous: under ASan, discovery of a fresh client can take seconds.
+ctl() { "$BIN/autodrone-ctl" --domain "$DOMAIN" --timeout 30 "$@"; }
 order() { "$BIN/autodrone-order" --domain "$DOMAIN" "$@"; }
 echo_topic() { "$BIN/autodrone-echo" --domain "$DOMAIN" "$@"; }
 server_alive() { kill -0 "$SERVER" 2>/dev/null; }

@@ -33,6 +33,7 @@ nlohmann::json make_report(const sim::World& world, double wall_s, const std::ve
       {"collisions", m.collisions},
       {"separation_losses", m.separation_losses},
       {"failures", m.failures},
+      {"injected_failures", m.injected_failures},
       {"deliveries_per_hour", m.deliveries_per_hour},
       {"utilisation", m.utilisation},
       {"on_time_rate", m.on_time_rate},

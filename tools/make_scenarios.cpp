@@ -81,7 +81,7 @@ void city() {
     << "order_stream: {count: 500, rate_per_hour: 250, start: 0, payload: [0.2, 2.0], deadline_after: 2700}\n"
     ;
   std::ofstream("scenarios/delivery/city.yaml")
-      << y.str() << "expect: {all_settled: true, min_delivered: 480, max_collisions: 0, max_separation_losses: 0, min_on_time_rate: 0.9}\n";
+      << y.str() << "expect: {all_settled: true, min_delivered: 480, max_collisions: 0, max_separation_losses: 0, max_failures: 0, min_on_time_rate: 0.9}\n";
   // The same city under timed failures: drones failing in flight, a base
   // closing (its drones go home elsewhere) and opening again, areas closed.
   std::string body = y.str();
@@ -120,7 +120,7 @@ void city() {
     }
     const std::size_t from = m.find("moving_obstacles:"), to = m.find("order_stream:");
     m.replace(from, to - from, movers.str());
-    std::ofstream("scenarios/stress/movers-200.yaml") << m << "expect: {all_settled: true, min_delivered: 450}\n";
+    std::ofstream("scenarios/stress/movers-200.yaml") << m << "expect: {all_settled: true, min_delivered: 450, max_collisions: 0, max_separation_losses: 0, max_failures: 0, min_real_time_factor: 20, max_memory_mb: 2000}\n";
   }
   std::ofstream("scenarios/stress/failures.yaml")
       << body << "events:\n"
@@ -129,7 +129,7 @@ void city() {
       << "  - {time: 1200, add_obstacle: {box: [600, 600, 840, 840], height: 1000}}\n"
       << "  - {time: 3600, remove_obstacle: {box: [600, 600, 840, 840]}}\n"
       << "  - {time: 2000, add_obstacle: {box: [1300, 1100, 1420, 1500], height: 1000}}\n"
-      << "expect: {all_settled: true, min_delivered: 450, max_collisions: 0}\n";
+      << "expect: {all_settled: true, min_delivered: 450, max_collisions: 0, max_separation_losses: 0, max_failures: 0, min_real_time_factor: 20, max_memory_mb: 2000}\n";
   std::printf("city: %d buildings\n", buildings);
 }
 
@@ -173,7 +173,7 @@ void disaster() {
     << "  - {time: 120, add_obstacle: {box: [300, 330, 330, 345], height: 60}}\n"
     << "  - {time: 400, add_obstacle: {points: [[470, 430], [500, 440], [485, 470]], height: 60}}\n"
     << "  - {time: 700, add_obstacle: {box: [200, 480, 215, 520], height: 60}}\n"
-    << "expect: {all_delivered: true, max_collisions: 0, max_separation_losses: 0, max_greedy_ratio: 3.0}\n";
+    << "expect: {all_delivered: true, max_collisions: 0, max_separation_losses: 0, max_failures: 0, max_greedy_ratio: 3.0}\n";
   std::ofstream("scenarios/delivery/disaster.yaml") << y.str();
   std::printf("disaster: %zu spots\n", std::size(spots));
 }
@@ -206,7 +206,7 @@ void moving() {
     }
   y << "  - {name: truck, size: [6, 3], height: 100, route: [[300, 20], [300, 280]], speed: 2.0}\n"
     << "order_stream: {count: 40, rate_per_hour: 60, start: 0, payload: [0.2, 1.5]}\n"
-    << "expect: {all_settled: true, min_delivered: 38, max_collisions: 0, max_separation_losses: 0}\n";
+    << "expect: {all_settled: true, min_delivered: 38, max_collisions: 0, max_separation_losses: 0, max_failures: 0}\n";
   std::ofstream("scenarios/delivery/moving.yaml") << y.str();
   std::printf("moving: %d movers\n", k + 1);
 }
@@ -229,7 +229,7 @@ void towers() {
     << "drone: {cruise_speed: 12, acceleration: 3, climb_rate: 3, battery_wh: 300}\nperception: {radius: 80, time: 2}\n"
     << "layers: [30, 60, 120]\nlayer_choice: fewest_cells\nclearance: 1.5\n"
     << "order_stream: {count: 30, rate_per_hour: 60, start: 0, payload: [0.2, 1.5]}\n"
-    << "expect: {all_settled: true, min_delivered: 28, max_collisions: 0, max_separation_losses: 0}\n";
+    << "expect: {all_settled: true, min_delivered: 28, max_collisions: 0, max_separation_losses: 0, max_failures: 0}\n";
   std::ofstream("scenarios/delivery/towers.yaml") << y.str();
   std::printf("towers\n");
 }
@@ -276,7 +276,7 @@ void benchmark_maps() {
       << "drone: {cruise_speed: 10, acceleration: 3, battery_wh: " << num(m.battery_wh) << ", radius: " << num(m.radius) << "}\nclearance: " << num(m.clearance) << "\n"
       << "perception: {radius: " << num(m.perception) << ", time: 2}\nlayers: [30]\nmemory: " << m.memory << "\n"
       << "order_stream: {count: " << m.orders << ", rate_per_hour: 120, start: 0, payload: [0.2, 1.0]}\n"
-      << "expect: {all_settled: true, max_collisions: 0, max_separation_losses: 0}\n";
+      << "expect: {all_settled: true, max_collisions: 0, max_separation_losses: 0, max_failures: 0}\n";
     std::ofstream(std::string("scenarios/benchmark-maps/") + m.name + ".yaml") << y.str();
     std::printf("map %s: base at (%.1f, %.1f)\n", m.name, bx, by);
   }

@@ -72,7 +72,7 @@ int main() {
         << "drone: {radius: 0.1, cruise_speed: 5, acceleration: 2}\nclearance: 0.05\n"
         << "perception: {radius: " << std::max(20.0, 0.5 * std::max(sp.width, sp.height) * sp.cell) << ", time: 1}\nlayers: [30]\n"
         << "orders:\n  - {id: S-to-D, to: [" << d.x() << ", " << d.y() << "], payload: 0.2}\n"
-        << "expect: {all_delivered: true, max_collisions: 0, max_separation_losses: 0}\n";
+        << "expect: {all_delivered: true, max_collisions: 0, max_separation_losses: 0, max_failures: 0}\n";
       std::ofstream e(base + ".expected.json");
       e.precision(12);
       e << "{\"from\": [" << s.x() << ", " << s.y() << "], \"to\": [" << d.x() << ", " << d.y() << "], \"length\": " << r.length

@@ -570,4 +570,4 @@ moving_obstacles:
   - {name: balloon-1, size: [12, 12], height: 200, route: [[300, 1000], [900, 1100], [700, 1500]], speed: 2, loop: true}
   - {name: balloon-2, size: [12, 12], height: 200, route: [[1300, 500], [1600, 900]], speed: 1.8}
 order_stream: {count: 500, rate_per_hour: 250, start: 0, payload: [0.2, 2.0], deadline_after: 2700}
-expect: {all_settled: true, min_delivered: 480, max_collisions: 0, max_separation_losses: 0, min_on_time_rate: 0.9}
+expect: {all_settled: true, min_delivered: 480, max_collisions: 0, max_separation_losses: 0, max_failures: 0, min_on_time_rate: 0.9}

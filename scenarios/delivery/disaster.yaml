@@ -28,4 +28,4 @@ events:
   - {time: 120, add_obstacle: {box: [300, 330, 330, 345], height: 60}}
   - {time: 400, add_obstacle: {points: [[470, 430], [500, 440], [485, 470]], height: 60}}
   - {time: 700, add_obstacle: {box: [200, 480, 215, 520], height: 60}}
-expect: {all_delivered: true, max_collisions: 0, max_separation_losses: 0, max_greedy_ratio: 3.0}
+expect: {all_delivered: true, max_collisions: 0, max_separation_losses: 0, max_failures: 0, max_greedy_ratio: 3.0}

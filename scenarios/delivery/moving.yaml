@@ -31,4 +31,4 @@ moving_obstacles:
   - {name: sweeper-6, size: [4, 4], height: 100, route: [[420, 225], [420, 275]], speed: 1.2}
   - {name: truck, size: [6, 3], height: 100, route: [[300, 20], [300, 280]], speed: 2.0}
 order_stream: {count: 40, rate_per_hour: 60, start: 0, payload: [0.2, 1.5]}
-expect: {all_settled: true, min_delivered: 38, max_collisions: 0, max_separation_losses: 0}
+expect: {all_settled: true, min_delivered: 38, max_collisions: 0, max_separation_losses: 0, max_failures: 0}

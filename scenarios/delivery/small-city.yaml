@@ -32,4 +32,4 @@ orders:
 order_stream: {count: 12, rate_per_hour: 60, start: 150, payload: [0.2, 1.5], deadline_after: 1200}
 events:
   - {time: 300, add_obstacle: {box: [100, 260, 160, 290], height: 100}}
-expect: {all_delivered: true, max_collisions: 0, max_separation_losses: 0, min_on_time_rate: 0.9, max_greedy_ratio: 1.6}
+expect: {all_delivered: true, max_collisions: 0, max_separation_losses: 0, max_failures: 0, min_on_time_rate: 0.9, max_greedy_ratio: 1.6}

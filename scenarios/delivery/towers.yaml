@@ -106,4 +106,4 @@ layers: [30, 60, 120]
 layer_choice: fewest_cells
 clearance: 1.5
 order_stream: {count: 30, rate_per_hour: 60, start: 0, payload: [0.2, 1.5]}
-expect: {all_settled: true, min_delivered: 28, max_collisions: 0, max_separation_losses: 0}
+expect: {all_settled: true, min_delivered: 28, max_collisions: 0, max_separation_losses: 0, max_failures: 0}

@@ -20,4 +20,4 @@ perception: {radius: 20, time: 1}
 layers: [30]
 orders:
   - {id: S-to-D, to: [16.5, 10.5], payload: 0.2}
-expect: {all_delivered: true, max_collisions: 0, max_separation_losses: 0}
+expect: {all_delivered: true, max_collisions: 0, max_separation_losses: 0, max_failures: 0}

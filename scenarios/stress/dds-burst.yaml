@@ -25,4 +25,4 @@ perception: {radius: 60, time: 2}
 layers: [30, 60]
 clearance: 1.5
 order_stream: {count: 20, rate_per_hour: 60, start: 0, payload: [0.2, 1.5]}
-expect: {all_settled: true, max_collisions: 0, max_separation_losses: 0}
+expect: {all_settled: true, max_collisions: 0, max_separation_losses: 0, max_failures: 0}

@@ -793,4 +793,4 @@ moving_obstacles:
   - {name: crane18, size: [4, 16], height: 150, route: [[811.3593499, 390.6580569], [775.7460816, 339.9599585]], speed: 1.5}
   - {name: crane19, size: [4, 16], height: 150, route: [[469.5561768, 456.6487769], [414.4576626, 481.5308937]], speed: 1.5}
 order_stream: {count: 10000, rate_per_hour: 10000}
-expect: {all_settled: true, min_delivered: 9500, max_collisions: 0, max_separation_losses: 0, min_real_time_factor: 10, max_memory_mb: 2000}
+expect: {all_settled: true, min_delivered: 9500, max_collisions: 0, max_separation_losses: 0, max_failures: 0, min_real_time_factor: 10, max_memory_mb: 2000}

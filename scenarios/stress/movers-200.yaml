@@ -768,4 +768,4 @@ moving_obstacles:
   - {name: crane-198, size: [4, 4], height: 107.017, route: [[1309.5, 1930], [1358.39, 1930]], speed: 0.791041}
   - {name: crane-199, size: [4, 4], height: 68.2253, route: [[1930, 1497.36], [1930, 1522.12]], speed: 1.52849}
 order_stream: {count: 500, rate_per_hour: 250, start: 0, payload: [0.2, 2.0], deadline_after: 2700}
-expect: {all_settled: true, min_delivered: 450, max_collisions: 0, max_separation_losses: 0, min_real_time_factor: 20, max_memory_mb: 2000}
+expect: {all_settled: true, min_delivered: 450, max_collisions: 0, max_separation_losses: 0, max_failures: 0, min_real_time_factor: 20, max_memory_mb: 2000}

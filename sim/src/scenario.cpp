@@ -354,12 +354,13 @@ ScenarioDef parse_scenario(const std::string& text, const std::string& source, c
 
   if (top.has("expect")) {
     const Field x = top["expect"];
-    x.expect_map({"all_delivered", "max_collisions", "max_separation_losses", "min_on_time_rate", "max_greedy_ratio", "min_delivered",
+    x.expect_map({"all_delivered", "max_collisions", "max_separation_losses", "max_failures", "min_on_time_rate", "max_greedy_ratio", "min_delivered",
                   "all_settled", "min_real_time_factor", "max_memory_mb"});
     ExpectDef& e = s.expect;
     e.all_delivered = x.has("all_delivered") && x["all_delivered"].boolean();
     if (x.has("max_collisions")) e.max_collisions = x["max_collisions"].integer(0, 1 << 30);
     if (x.has("max_separation_losses")) e.max_separation_losses = x["max_separation_losses"].integer(0, 1 << 30);
+    if (x.has("max_failures")) e.max_failures = x["max_failures"].integer(0, 1 << 30);
     if (x.has("min_on_time_rate")) e.min_on_time_rate = x["min_on_time_rate"].number(0, 1);
     if (x.has("max_greedy_ratio")) e.max_greedy_ratio = x["max_greedy_ratio"].number(1);
     if (x.has("min_delivered")) e.min_delivered = x["min_delivered"].integer(0, 1 << 30);

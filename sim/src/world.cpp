@@ -88,6 +88,7 @@ namespace {
 constexpr double kGravity = 9.81;
 constexpr std::uint16_t kDroneBit0 = 1u << 8;  // drones on layer k: bit 8 + k
 constexpr int kMaxWaits = 30;                  // then take the way round
+constexpr double kColumnLookahead = 600.0;      // s: how far ahead a drone looks for a gap over its destination
 constexpr double kDeliverSeconds = 2.0;         // at the destination, on the ground
 constexpr double kMaxHoldSeconds = 3.0;         // stopped giving way this long: step aside
 
@@ -206,7 +207,7 @@ struct World::Impl {
   std::vector<Event> events;
   std::vector<std::size_t> timed_order;  // scenario events sorted by time
   std::size_t next_timed = 0;
-  int collisions = 0, separation_losses = 0, failures = 0;
+  int collisions = 0, separation_losses = 0, failures = 0, injected_failures = 0;
   std::vector<std::pair<int, int>> separated;  // pairs currently too close, sorted
   std::vector<int> layer_choices = std::vector<int>(sc.layers.size(), 0);
   // Each base's pad is held by one drone at a time: from takeoff until it has
@@ -578,15 +579,21 @@ struct World::Impl {
     });
     if (waiting.empty()) return;
     // A base launches one drone at a time: the next waits until the last one
-    // (and anything else airborne) has cleared the pad.
+    // (and anything else airborne) has cleared the pad. Landings go first: a
+    // drone coming home burns its battery hovering, one on the ground does
+    // not, so no drone leaves while one of the base's own is airborne on its
+    // way home within the perception radius (on final approach, waiting for
+    // the way in, or queueing for the pad).
     const double pad = 2 * (sc.drone.radius + sc.clearance) + sc.drone.radius;
     std::vector<char> pad_busy(sc.bases.size(), 0);
     std::vector<int> idle;
     for (const Drone& d : drones) {
       const Phase ph = d.view.phase;
+      const auto b = static_cast<std::size_t>(d.view.base);
       if (ph == Phase::idle || ph == Phase::charging) idle.push_back(d.view.id);
-      if (ph == Phase::takeoff || ph == Phase::land || (ph == Phase::cruise && !d.outbound && d.final_leg))
-        pad_busy[static_cast<std::size_t>(d.view.base)] = 1;  // launching, landing, or on final approach
+      if (ph == Phase::takeoff || ph == Phase::land) pad_busy[b] = 1;  // launching or landing
+      if (d.body->IsEnabled() && !d.outbound && (d.view.position - sc.bases[b].position).norm() < sc.perception_radius)
+        pad_busy[b] = 1;  // coming home, close by
     }
     if (idle.empty()) return;
     for (std::size_t b = 0; b < sc.bases.size(); ++b)
@@ -751,21 +758,41 @@ struct World::Impl {
         const double far = (m.pos - c).norm() + ext + m.vel.norm() * t_hi + 1.0 + 0.25 * m.speed * t_hi;
         t_hi = 1.5 * std::min(far, 2 * R) / sc.drone.cruise_speed + 2.0;
       }
+      // Blocks the cells whose centres lie strictly inside the box.
+      auto block = [&](double bx0, double by0, double bx1, double by1) {
+        const int cx0 = std::max(x0, static_cast<int>(std::ceil(bx0 / p - 0.5))), cx1 = std::min(x1, static_cast<int>(std::floor(bx1 / p - 0.5)));
+        const int cy0 = std::max(y0, static_cast<int>(std::ceil(by0 / p - 0.5))), cy1 = std::min(y1, static_cast<int>(std::floor(by1 / p - 0.5)));
+        for (int y = cy0; y <= cy1; ++y)
+          for (int x = cx0; x <= cx1; ++x) {
+            const double cxm = (x + 0.5) * p, cym = (y + 0.5) * p;
+            if (cxm <= bx0 || cxm >= bx1 || cym <= by0 || cym >= by1) continue;
+            // Never around the drone itself: it can always start. What happens
+            // there in the next seconds is for the hover and in-flight checks.
+            if ((Vec2(cxm, cym) - c).norm() < keep_free) continue;
+            if (!w.grid.blocked(x - x0, y - y0)) w.grid.set(x - x0, y - y0, true, 1e9);
+          }
+      };
+      if (m.drone) {
+        // Another drone's intent is known (drones share their planned legs, as
+        // in UTM): where it will be is stamped along its route over the same
+        // time window, with a small margin for braking and turning. A box
+        // round its straight-line velocity, grown with its speed, would cover
+        // most of the window at cruise speed and leave every drone waiting.
+        // Giving way in flight keeps the separation the prediction misses.
+        const double step = 0.5, pad = 0.5 * step * std::max(m.speed, sc.drone.cruise_speed);
+        for (double t = t_lo;; t += step) {
+          const double tt = std::min(t, t_hi);
+          const Vec2 at = drone_position_after(*m.drone, tt);
+          const double margin = 1.0 + p / 2 + pad + std::min(5.0, 0.05 * m.speed * tt);
+          block(at.x() - m.hx - margin, at.y() - m.hy - margin, at.x() + m.hx + margin, at.y() + m.hy + margin);
+          if (tt >= t_hi || m.drone->view.phase != Phase::cruise) break;
+        }
+        continue;
+      }
       const Vec2 a = m.pos + m.vel * t_lo, e = m.pos + m.vel * t_hi;
       const double margin = 1.0 + 0.25 * m.speed * t_hi + p / 2;
-      const double bx0 = std::min(a.x(), e.x()) - m.hx - margin, bx1 = std::max(a.x(), e.x()) + m.hx + margin;
-      const double by0 = std::min(a.y(), e.y()) - m.hy - margin, by1 = std::max(a.y(), e.y()) + m.hy + margin;
-      const int cx0 = std::max(x0, static_cast<int>(std::ceil(bx0 / p - 0.5))), cx1 = std::min(x1, static_cast<int>(std::floor(bx1 / p - 0.5)));
-      const int cy0 = std::max(y0, static_cast<int>(std::ceil(by0 / p - 0.5))), cy1 = std::min(y1, static_cast<int>(std::floor(by1 / p - 0.5)));
-      for (int y = cy0; y <= cy1; ++y)
-        for (int x = cx0; x <= cx1; ++x) {
-          const double cxm = (x + 0.5) * p, cym = (y + 0.5) * p;
-          if (cxm <= bx0 || cxm >= bx1 || cym <= by0 || cym >= by1) continue;  // cell centres strictly inside, as before
-          // Never around the drone itself: it can always start. What happens
-          // there in the next seconds is for the hover and in-flight checks.
-          if ((Vec2(cxm, cym) - c).norm() < keep_free) continue;
-          if (!w.grid.blocked(x - x0, y - y0)) w.grid.set(x - x0, y - y0, true, 1e9);
-        }
+      block(std::min(a.x(), e.x()) - m.hx - margin, std::min(a.y(), e.y()) - m.hy - margin, std::max(a.x(), e.x()) + m.hx + margin,
+            std::max(a.y(), e.y()) + m.hy + margin);
     }
     return w;
   }
@@ -936,12 +963,19 @@ struct World::Impl {
   bool layer_taken_here(const Drone& d, std::size_t layer) const {
     const double guard = 2 * (sc.drone.radius + sc.clearance) + 2.0, horizon = 4.0;
     bool taken = false;
-    // A moving obstacle taller than the layer, within reach in those seconds.
+    // A moving obstacle taller than the layer that comes within the guard in
+    // those seconds, along its route. (Any mover within its reach would be too
+    // wary: one shuttling past a delivery point would hold a drone climbing
+    // back from it for ever.)
+    const Vec2 c = d.view.position;
     for (const Moving& m : moving) {
       if (m.def.height <= sc.layers[layer]) continue;
-      const double reach = guard + m.def.speed * horizon;
-      if (std::abs(d.view.position.x() - m.pos.x()) < m.def.width / 2 + reach && std::abs(d.view.position.y() - m.pos.y()) < m.def.depth / 2 + reach)
-        return true;
+      const double hx = m.def.width / 2 + guard, hy = m.def.depth / 2 + guard;
+      if ((m.pos - c).norm() > m.def.speed * horizon + std::hypot(hx, hy)) continue;  // cannot get there
+      for (double t = 0; t <= horizon + 0.25; t += 0.25) {
+        const Vec2 q = route_position_after(m, t);
+        if (std::abs(q.x() - c.x()) < hx && std::abs(q.y() - c.y()) < hy) return true;
+      }
     }
     near(d.view.position, guard + horizon * sc.drone.cruise_speed, [&](const Drone& o) {
       if (taken || o.view.id == d.view.id || !o.body->IsEnabled() || o.layer != static_cast<int>(layer)) return;
@@ -1010,8 +1044,10 @@ struct World::Impl {
   // The leg itself is planned in the window, with movers where they will be.
   // Returns the leg, or nothing with `why`; `static_ok` tells whether the leg
   // would exist without the movers.
-  std::optional<std::vector<Vec2>> leg_toward_goal(Drone& d, std::size_t layer, bool& final_leg, std::string& why, bool* static_ok, double* length) {
+  std::optional<std::vector<Vec2>> leg_toward_goal(Drone& d, std::size_t layer, bool& final_leg, std::string& why, bool* static_ok, double* length,
+                                                   double* route_length = nullptr) {
     planner::PlanResult route = timed_plan(memory(d, layer), d.view.position, d.goal);
+    if (route_length) *route_length = route.found() ? route.length : std::numeric_limits<double>::infinity();
     if (!route.found()) {
       why = "no path to the goal through what it has perceived";
       return std::nullopt;
@@ -1095,11 +1131,50 @@ struct World::Impl {
     }
     bool final_leg = false, static_ok = false;
     std::string why;
-    auto legs = leg_toward_goal(d, static_cast<std::size_t>(layer), final_leg, why, &static_ok, nullptr);
+    double here = 0;  // the way round the static world on the chosen layer, m
+    auto legs = leg_toward_goal(d, static_cast<std::size_t>(layer), final_leg, why, &static_ok, nullptr, &here);
     if (!legs && d.outbound && why.rfind("no path to the goal", 0) == 0) {
       // The destination turned out unreachable: give it up and go home.
       turn_back(d, "destination unreachable as perceived");
-      legs = leg_toward_goal(d, static_cast<std::size_t>(layer), final_leg, why, &static_ok, nullptr);
+      legs = leg_toward_goal(d, static_cast<std::size_t>(layer), final_leg, why, &static_ok, nullptr, &here);
+    }
+    if (static_ok && d.outbound && (d.goal - d.view.position).norm() <= sc.perception_radius) {
+      // Movers are in the way, the destination in sight: if no gap ever opens
+      // over it for the way down and up, waiting for one is pointless.
+      const double alt = sc.layers[static_cast<std::size_t>(layer)];
+      if (!column_clear_from(d.goal, alt / sc.drone.descent_rate + kDeliverSeconds + alt / sc.drone.climb_rate, kColumnLookahead)) {
+        turn_back(d, "the way down to the destination is never clear of moving obstacles");
+        legs = leg_toward_goal(d, static_cast<std::size_t>(layer), final_leg, why, &static_ok, nullptr, &here);
+      }
+    }
+    if (static_ok && sc.layers.size() > 1) {
+      // Movers block this layer's way (other drones, mostly: traffic gathers on
+      // the layer the heuristic prefers). Another layer may be clear here: a
+      // climb or descent of some seconds beats hovering in a jam, and drones
+      // waiting for each other on one layer never clear it. Layers in the
+      // heuristic's order. One whose way round the static world, with the
+      // climb counted as flight (as the layer alternative does), is longer by
+      // more than the waiting so far and the next wait would cover is no
+      // better than waiting.
+      std::vector<std::size_t> order;
+      for (std::size_t k = 0; k < sc.layers.size(); ++k)
+        if (static_cast<int>(k) != layer && layer_open(d, k)) order.push_back(k);
+      std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return counts[a] < counts[b]; });
+      for (std::size_t k : order) {
+        const double climb_m = std::abs(sc.layers[k] - d.view.altitude) * sc.drone.cruise_speed / sc.drone.climb_rate;
+        const double waiting_m = sc.drone.cruise_speed * wait_seconds(d) * (d.waits + 1);
+        bool fl = false, ok = false;
+        std::string why_k;
+        double there = 0;
+        auto legs_k = leg_toward_goal(d, k, fl, why_k, &ok, nullptr, &there);
+        if (!legs_k || ok || !(there + climb_m <= 1.2 * here + waiting_m)) continue;
+        legs = std::move(legs_k);
+        final_leg = fl;
+        static_ok = false;
+        layer = static_cast<int>(k);
+        emit(EventType::replanned, d.view.id, d.view.order, "changing layer: movers block the way on this one", d.view.position);
+        break;
+      }
     }
     if (static_ok && d.waits < kMaxWaits) {
       // Blocked, or sent far round, only by where movers may be: hover and
@@ -1199,6 +1274,17 @@ struct World::Impl {
     const double r = sc.drone.radius + sc.clearance, a = sc.drone.acceleration, vmax = sc.drone.cruise_speed;
     double best = -std::numeric_limits<double>::infinity();
     Vec2 target = d.view.position;
+    // Where each drone nearby will be over the next 8 s if it flies on. It
+    // may be slower: it gives way to an evading drone, and may stop anywhere
+    // short of that (so an escape must keep clear of every point it could
+    // have reached by then, not only of where it would be).
+    constexpr double kHorizon = 8.0, kStep = 0.25;
+    constexpr int kSamples = static_cast<int>(kHorizon / kStep) + 1;
+    std::vector<Vec2> traj;
+    traj.reserve(ms.size() * kSamples);
+    for (const Mover& m : ms)
+      if (m.drone)
+        for (int i = 0; i < kSamples; ++i) traj.push_back(drone_position_after(*m.drone, i * kStep));
     for (double dist : {2 * r + 6, 2 * r + 14})
       for (int k = 0; k < 16; ++k) {
         const double ang = 2 * std::numbers::pi * k / 16;
@@ -1207,21 +1293,25 @@ struct World::Impl {
         if (!planner::path_is_free(free_space, seg, true)) continue;
         // The closest the manoeuvre comes to any mover over the next 8 s: the
         // drone accelerates along the leg, then hovers at its end.
-        // An escape that keeps its separation from every drone goes before
-        // one that does not; among those, the one farthest from everything.
-        double worst = std::numeric_limits<double>::infinity();
-        bool keeps_separation = true;
-        for (double t = 0; t <= 8.0; t += 0.25) {
+        double worst = std::numeric_limits<double>::infinity(), closest_drone = std::numeric_limits<double>::infinity();
+        for (int i = 0; i < kSamples; ++i) {
+          const double t = i * kStep;
           const double travelled = std::min(dist, t < vmax / a ? 0.5 * a * t * t : vmax * vmax / (2 * a) + vmax * (t - vmax / a));
           const Vec2 at = d.view.position + travelled * dir;
+          std::size_t n = 0;  // index of the drone's samples in traj
           for (const Mover& m : ms) {
-            const Vec2 c = m.drone ? drone_position_after(*m.drone, t) : m.pos + m.vel * t;
+            const Vec2 c = m.drone ? traj[n * kSamples + static_cast<std::size_t>(i)] : m.pos + m.vel * t;
             const double gx = std::max(0.0, std::abs(at.x() - c.x()) - m.hx), gy = std::max(0.0, std::abs(at.y() - c.y()) - m.hy);
             worst = std::min(worst, std::hypot(gx, gy) - r);
-            if (m.drone && t > 0 && (at - c).norm() < separation_guard()) keeps_separation = false;
+            if (!m.drone) continue;
+            if (i > 0)
+              for (int j = 0; j <= i; ++j) closest_drone = std::min(closest_drone, (at - traj[n * kSamples + static_cast<std::size_t>(j)]).norm());
+            ++n;
           }
         }
-        const double score = keeps_separation ? worst : worst - 1e6;
+        // An escape that keeps its separation from every drone goes first;
+        // failing that, the one that comes least close to one.
+        const double score = closest_drone >= separation_guard() ? worst : std::min(worst, closest_drone) - 1e6;
         if (score > best) { best = score; target = q; }
       }
     if (target == d.view.position) {
@@ -1397,8 +1487,18 @@ struct World::Impl {
     const double down = d.view.altitude / sc.drone.descent_rate;
     const double vertical = d.outbound ? down + kDeliverSeconds + d.view.altitude / sc.drone.climb_rate : down;
     if (!column_clear(d, vertical)) {
+      // The routes are published, so the wait is known: hover until the
+      // column will be clear for the whole way down (and up). A destination
+      // no gap in the traffic ever opens over is given up at once, rather
+      // than after hovering the battery down.
+      const std::optional<double> from = column_clear_from(d.view.position, vertical, kColumnLookahead);
+      if (!from && d.outbound) {
+        turn_back(d, "the way down to the destination is never clear of moving obstacles");
+        start_phase(d, Phase::perceive, sc.perception_time);
+        return;
+      }
       emit(EventType::replanned, d.view.id, d.view.order, "waiting for a moving obstacle to clear the way down", d.view.position);
-      start_phase(d, Phase::perceive, sc.perception_time);
+      start_phase(d, Phase::perceive, from ? *from : sc.perception_time);
       return;
     }
     if (d.outbound) start_phase(d, Phase::descend, down);
@@ -1450,6 +1550,59 @@ struct World::Impl {
       }
     }
     return true;
+  }
+
+  // The earliest time (s from now, at most `lookahead`) from which no moving
+  // obstacle comes to the column over c for `seconds`, as column_clear checks
+  // it, following the published routes; nothing if there is none.
+  std::optional<double> column_clear_from(const Vec2& c, double seconds, double lookahead) const {
+    constexpr double step = 0.25;
+    const double margin = sc.drone.radius + sc.clearance + 1.0;
+    // Only movers whose route comes near the column; each is walked along its
+    // route step by step (the routes are short, the look-ahead long).
+    struct Walker {
+      const Moving* m;
+      Vec2 pos;
+      std::size_t next;
+      int direction;
+      double hx, hy;
+    };
+    std::vector<Walker> walkers;
+    for (const Moving& m : moving) {
+      const double hx = m.def.width / 2 + margin, hy = m.def.depth / 2 + margin;
+      double x0 = m.pos.x(), x1 = x0, y0 = m.pos.y(), y1 = y0;
+      for (const Vec2& q : m.def.route) {
+        x0 = std::min(x0, q.x()); x1 = std::max(x1, q.x());
+        y0 = std::min(y0, q.y()); y1 = std::max(y1, q.y());
+      }
+      if (c.x() <= x0 - hx || c.x() >= x1 + hx || c.y() <= y0 - hy || c.y() >= y1 + hy) continue;  // never there
+      walkers.push_back({&m, m.pos, m.next, m.direction, hx, hy});
+    }
+    const int samples = static_cast<int>((lookahead + seconds) / step) + 2;
+    const int window = static_cast<int>(std::floor((seconds + step) / step)) + 1;  // the samples column_clear looks at
+    int run = 0;
+    for (int i = 0; i < samples; ++i) {
+      bool busy = false;
+      for (Walker& w : walkers) {
+        if (i > 0 && w.m->def.speed > 0) {
+          double left = w.m->def.speed * step;
+          for (int guard = 0; left > 0 && guard < 10000; ++guard) {
+            const Vec2 target = w.m->def.route[w.next];
+            const double dist = (target - w.pos).norm();
+            if (dist > left) { w.pos += (target - w.pos) * (left / dist); break; }
+            left -= dist;
+            w.pos = target;
+            next_waypoint(w.m->def, w.next, w.direction);
+          }
+        }
+        busy = busy || (std::abs(w.pos.x() - c.x()) < w.hx && std::abs(w.pos.y() - c.y()) < w.hy);
+      }
+      run = busy ? 0 : run + 1;
+      if (run < window) continue;
+      const double start = (i - window + 1) * step;
+      return start <= lookahead ? std::optional<double>(start) : std::nullopt;
+    }
+    return std::nullopt;
   }
 
   // Records a completed journey with its ratio to the optimum with full
@@ -1635,8 +1788,10 @@ struct World::Impl {
           break;
         }
         case TimedEventKind::fail_drone:
-          if (e.drone >= 0 && static_cast<std::size_t>(e.drone) < drones.size() && drones[static_cast<std::size_t>(e.drone)].view.phase != Phase::failed)
+          if (e.drone >= 0 && static_cast<std::size_t>(e.drone) < drones.size() && drones[static_cast<std::size_t>(e.drone)].view.phase != Phase::failed) {
             fail(drones[static_cast<std::size_t>(e.drone)], "failed by a scenario event");
+            ++injected_failures;
+          }
           break;
       }
     }
@@ -1858,6 +2013,7 @@ Metrics World::metrics() const {
   m.collisions = w.collisions;
   m.separation_losses = w.separation_losses;
   m.failures = w.failures;
+  m.injected_failures = w.injected_failures;
   int on_time = 0;
   double ratio_sum = 0;
   for (const Order& o : w.orders) {
@@ -1911,6 +2067,8 @@ std::vector<std::string> check_expectations(const ExpectDef& e, const Metrics& m
   if (e.max_collisions && m.collisions > *e.max_collisions) failed.push_back("max_collisions: " + std::to_string(m.collisions) + " collisions");
   if (e.max_separation_losses && m.separation_losses > *e.max_separation_losses)
     failed.push_back("max_separation_losses: " + std::to_string(m.separation_losses) + " losses");
+  if (e.max_failures && m.failures - m.injected_failures > *e.max_failures)
+    failed.push_back("max_failures: " + std::to_string(m.failures - m.injected_failures) + " drones failed on their own");
   if (e.min_on_time_rate && m.on_time_rate < *e.min_on_time_rate) {
     std::snprintf(buf, sizeof buf, "min_on_time_rate: %.3f < %.3f", m.on_time_rate, *e.min_on_time_rate);
     failed.push_back(buf);

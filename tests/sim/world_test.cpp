@@ -380,3 +380,105 @@ events:
     for (const sim::DroneView& d : w.drones()) EXPECT_GT(d.battery_wh, 0.0) << battery << " Wh";
   }
 }
+
+TEST(World, TakesAnotherLayerWhenMoversBlockItsOwn) {
+  // A wall as tall as every layer with one gap; a 45 m crane stands in the
+  // gap. On the low layer only the crane is in the way, and it does not move
+  // on: the drone climbs to the layer above it instead of waiting there for
+  // ever (homebound) or giving the order up (outbound).
+  sim::World w(scenario(R"(
+world: {width: 200, height: 100, cell: 2}
+map:
+  polygons:
+    - {box: [96, 0, 104, 44], height: 100}
+    - {box: [96, 56, 104, 100], height: 100}
+bases:
+  - {position: [10, 50], drones: 1}
+perception: {radius: 60, time: 1}
+layers: [30, 60]
+moving_obstacles:
+  - {size: [8, 12], height: 45, route: [[100, 50], [100, 50]], speed: 0}
+orders:
+  - {id: a, to: [190, 50]}
+)"));
+  const std::string log = run(w);
+  const sim::Metrics m = w.metrics();
+  EXPECT_EQ(m.delivered, 1);
+  EXPECT_EQ(m.collisions, 0);
+  EXPECT_GE(count(log, "changing layer: movers block the way on this one"), 1u);
+  // It waits a few looks first (the crane might move on), not the 30 after
+  // which it would look for a way round, which does not exist.
+  EXPECT_LT(count(log, "waiting for a moving obstacle\""), 10u) << log;
+}
+
+TEST(World, ClimbsBackBesideAShuttlingCrane) {
+  // The destination is 10 m from the line a crane shuttles along, 8 m from its
+  // side: the crane never comes within the clearance of the drone's column,
+  // so the drone descends, delivers, climbs back and flies home.
+  sim::World w(scenario(R"(
+world: {width: 200, height: 100, cell: 2}
+map: {polygons: []}
+bases:
+  - {position: [20, 50], drones: 1}
+perception: {radius: 60, time: 1}
+layers: [30]
+end_time: 1500
+moving_obstacles:
+  - {size: [4, 16], height: 100, route: [[100, 35], [100, 65]], speed: 1.5}
+orders:
+  - {id: a, to: [110, 50]}
+)"));
+  run(w);
+  const sim::Metrics m = w.metrics();
+  EXPECT_EQ(m.delivered, 1);
+  EXPECT_EQ(m.failures, 0);
+  EXPECT_EQ(m.collisions, 0);
+  const sim::Phase home = w.drones()[0].phase;
+  EXPECT_TRUE(home == sim::Phase::charging || home == sim::Phase::idle) << sim::to_string(home);
+}
+
+TEST(World, GivesUpADestinationNoGapEverOpensOver) {
+  // Cranes' routes are published. One shuttles over the first destination
+  // (never 27 s away, the time to go down, drop and climb back); another
+  // stands over the second. The drone sees that no gap will open, gives each
+  // order up with that reason and flies home, instead of hovering its battery
+  // down.
+  for (const char* crane : {"{size: [4, 16], height: 100, route: [[100, 20], [100, 80]], speed: 1.5}",
+                            "{size: [20, 20], height: 100, route: [[100, 45], [100, 55]], speed: 1}"}) {
+    sim::World w(scenario(std::string(R"(
+world: {width: 200, height: 100, cell: 2}
+map: {polygons: []}
+bases:
+  - {position: [20, 50], drones: 1}
+perception: {radius: 60, time: 1}
+layers: [30]
+moving_obstacles:
+  - )") + crane + R"(
+orders:
+  - {id: a, to: [100, 50]}
+)"));
+    const std::string log = run(w);
+    const sim::Metrics m = w.metrics();
+    EXPECT_EQ(m.delivered, 0) << crane;
+    EXPECT_EQ(m.rejected, 1) << crane;
+    EXPECT_EQ(m.failures, 0) << crane;
+    EXPECT_EQ(m.collisions, 0) << crane;
+    EXPECT_EQ(count(log, "aborted: the way down to the destination is never clear of moving obstacles"), 1u) << log;
+    EXPECT_LT(w.time(), 300.0) << crane;  // no long hover first
+  }
+}
+
+TEST(World, MaxFailuresCountsOnlyDronesThatFailedOnTheirOwn) {
+  // A timed event fails a drone: the scenario asked for it, so max_failures
+  // does not count it; a drone that fails on its own does count.
+  sim::World w(scenario(std::string(kCity) + "events:\n  - {time: 20, fail_drone: 0}\nexpect: {max_failures: 0}\n"));
+  run(w);
+  sim::Metrics m = w.metrics();
+  EXPECT_EQ(m.failures, 1);
+  EXPECT_EQ(m.injected_failures, 1);
+  EXPECT_TRUE(sim::check_expectations(w.scenario().expect, m).empty());
+  ++m.failures;  // as if one had also run out of battery
+  const std::vector<std::string> failed = sim::check_expectations(w.scenario().expect, m);
+  ASSERT_EQ(failed.size(), 1u);
+  EXPECT_EQ(failed[0], "max_failures: 1 drones failed on their own");
+}

@@ -89,6 +89,7 @@ struct ExpectDef {
   bool all_delivered = false;
   std::optional<int> max_collisions;
   std::optional<int> max_separation_losses;
+  std::optional<int> max_failures;            ///< drones failed on their own (battery empty, no path); injected failures excluded
   std::optional<double> min_on_time_rate;
   std::optional<double> max_greedy_ratio;
   std::optional<int> min_delivered;

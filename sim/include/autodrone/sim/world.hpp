@@ -106,6 +106,7 @@ struct Metrics {
   std::uint64_t steps = 0;
   int orders = 0, delivered = 0, rejected = 0, pending = 0;
   int collisions = 0, separation_losses = 0, failures = 0;
+  int injected_failures = 0;   ///< of the failures, those a timed `fail_drone` event caused
   double deliveries_per_hour = 0;
   double utilisation = 0;      ///< fraction of drone time spent away from idle and charging
   double on_time_rate = 1;

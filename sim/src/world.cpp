@@ -664,8 +664,16 @@ struct World::Impl {
     Vec2 pos, vel;
     double hx, hy;   // half extents, m
     double speed;    // m/s, for the growing margin
-    const Drone* drone = nullptr;  // the drone it is, if it is one
+    const Drone* drone = nullptr;    // the drone it is, if it is one
+    const Moving* moving = nullptr;  // the moving obstacle it is, if it is one
   };
+  // Where a mover will be after t seconds: a drone along its shared leg, a
+  // moving obstacle along its published route.
+  Vec2 mover_position_after(const Mover& m, double t) const {
+    if (m.drone) return drone_position_after(*m.drone, t);
+    if (m.moving) return route_position_after(*m.moving, t);
+    return m.pos + m.vel * t;
+  }
   // The result is a buffer reused by the next call: copy it to keep it across one.
   // include_close: also the drones already closer than twice the clearance
   // radius (left out for planning, which could not start otherwise).
@@ -673,7 +681,7 @@ struct World::Impl {
     thread_local std::vector<Mover> out;  // reused: called several times a step per drone
     out.clear();
     for (const Moving& m : moving)
-      if (m.def.height > altitude) out.push_back({m.pos, m.vel, m.def.width / 2, m.def.depth / 2, m.def.speed});
+      if (m.def.height > altitude) out.push_back({m.pos, m.vel, m.def.width / 2, m.def.depth / 2, m.def.speed, nullptr, &m});
     near(self.view.position, range, [&](const Drone& o) {
       if (o.view.id == self.view.id) return;
       if (!include_close && (o.view.position - self.view.position).norm() <= 2 * (sc.drone.radius + sc.clearance)) return;
@@ -1244,7 +1252,7 @@ struct World::Impl {
       for (const Mover& m : movers) {
         // Where perception predicted it could be then, shrunk to its core: the
         // check fires only when a mover leaves its predicted track.
-        const Vec2 c = m.pos + m.vel * t;
+        const Vec2 c = mover_position_after(m, t);
         const double grow = sc.drone.radius + sc.clearance + 0.1 * m.speed * t;
         if (std::abs(at.x() - c.x()) < m.hx + grow && std::abs(at.y() - c.y()) < m.hy + grow) return true;
       }
@@ -1258,7 +1266,7 @@ struct World::Impl {
   bool hover_threatened(const Drone& d) const {
     for (const Mover& m : movers_for(d, d.view.altitude, 6 * sc.drone.cruise_speed)) {
       for (double t = 0; t <= 3.0; t += 0.25) {
-        const Vec2 c = m.pos + m.vel * t;
+        const Vec2 c = mover_position_after(m, t);
         const double grow = sc.drone.radius + sc.clearance + 0.5 + 0.1 * m.speed * t;
         if (std::abs(d.view.position.x() - c.x()) < m.hx + grow && std::abs(d.view.position.y() - c.y()) < m.hy + grow) return true;
       }
@@ -1300,7 +1308,7 @@ struct World::Impl {
           const Vec2 at = d.view.position + travelled * dir;
           std::size_t n = 0;  // index of the drone's samples in traj
           for (const Mover& m : ms) {
-            const Vec2 c = m.drone ? traj[n * kSamples + static_cast<std::size_t>(i)] : m.pos + m.vel * t;
+            const Vec2 c = m.drone ? traj[n * kSamples + static_cast<std::size_t>(i)] : mover_position_after(m, t);
             const double gx = std::max(0.0, std::abs(at.x() - c.x()) - m.hx), gy = std::max(0.0, std::abs(at.y() - c.y()) - m.hy);
             worst = std::min(worst, std::hypot(gx, gy) - r);
             if (!m.drone) continue;

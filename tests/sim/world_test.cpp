@@ -144,9 +144,10 @@ TEST(World, GreedyJourneysCrossAMazeAndRooms) {
 
 TEST(World, MovingObstacleAcrossTheCorridorIsNeverHit) {
   // A wall with one gap; an obstacle slides back and forth across the gap's
-  // exit, 3 m from the wall. At 2.2 m/s drones get through unhit; at a fifth
-  // of cruise speed (2.4 m/s) the constant-velocity prediction misses its
-  // turns and drones are hit (see the open work in docs/simulation.md).
+  // exit, 3 m from the wall, at a fifth of cruise speed (2.4 m/s, the most a
+  // scenario allows). The in-flight checks follow its published route, turns
+  // included (with its velocity alone they missed the turns, and drones were
+  // hit above 2.2 m/s).
   sim::World w(scenario(R"(
 world: {width: 200, height: 100, cell: 2}
 map:
@@ -157,7 +158,7 @@ bases:
   - {position: [10, 50], drones: 3}
 perception: {radius: 60, time: 1}
 moving_obstacles:
-  - {size: [6, 6], height: 100, route: [[110, 40], [110, 60]], speed: 2.2}
+  - {size: [6, 6], height: 100, route: [[110, 40], [110, 60]], speed: 2.4}
 orders:
   - {id: a, to: [190, 50]}
   - {id: b, to: [190, 20], release: 30}

@@ -1250,6 +1250,10 @@ struct World::Impl {
         else { at += (d.legs[k] - at) * (left / len); left = 0; }
       }
       for (const Mover& m : movers) {
+        // Too far to meet the path in these 3 s (a drone may speed up to
+        // cruise): skip the prediction.
+        const double reach = (v + (m.drone ? sc.drone.cruise_speed : m.speed)) * 3.0 + m.hx + m.hy + 2 * (sc.drone.radius + sc.clearance + 0.3 * m.speed);
+        if ((m.pos - d.view.position).norm() > reach) continue;
         // Where perception predicted it could be then, shrunk to its core: the
         // check fires only when a mover leaves its predicted track.
         const Vec2 c = mover_position_after(m, t);
@@ -1265,6 +1269,8 @@ struct World::Impl {
   // the direction that keeps farthest from the movers' predicted positions.
   bool hover_threatened(const Drone& d) const {
     for (const Mover& m : movers_for(d, d.view.altitude, 6 * sc.drone.cruise_speed)) {
+      const double reach = (m.drone ? sc.drone.cruise_speed : m.speed) * 3.0 + m.hx + m.hy + 2 * (sc.drone.radius + sc.clearance + 0.5 + 0.3 * m.speed);
+      if ((m.pos - d.view.position).norm() > reach) continue;  // cannot reach it in 3 s
       for (double t = 0; t <= 3.0; t += 0.25) {
         const Vec2 c = mover_position_after(m, t);
         const double grow = sc.drone.radius + sc.clearance + 0.5 + 0.1 * m.speed * t;

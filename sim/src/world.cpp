@@ -1539,16 +1539,21 @@ struct World::Impl {
     Vec2 pos = m.pos;
     std::size_t next = m.next;
     int direction = m.direction;
-    double left = m.def.speed * t;
-    for (int guard = 0; left > 0 && m.def.speed > 0 && guard < 10000; ++guard) {
-      const Vec2 target = m.def.route[next];
+    if (m.def.speed > 0) advance_on_route(m.def, m.def.speed * t, pos, next, direction);
+    return pos;
+  }
+  // Moves a point `distance` m along the route from pos, heading for waypoint
+  // `next` in `direction`, round the route's turns.
+  static void advance_on_route(const MovingObstacleDef& def, double distance, Vec2& pos, std::size_t& next, int& direction) {
+    double left = distance;
+    for (int guard = 0; left > 0 && guard < 10000; ++guard) {
+      const Vec2 target = def.route[next];
       const double dist = (target - pos).norm();
-      if (dist > left) return pos + (target - pos) * (left / dist);
+      if (dist > left) { pos += (target - pos) * (left / dist); return; }
       left -= dist;
       pos = target;
-      next_waypoint(m.def, next, direction);
+      next_waypoint(def, next, direction);
     }
-    return pos;
   }
   // No moving obstacle comes within the clearance (plus a metre) of the
   // drone's column over the next `seconds`, following its published route.
@@ -1598,17 +1603,7 @@ struct World::Impl {
     for (int i = 0; i < samples; ++i) {
       bool busy = false;
       for (Walker& w : walkers) {
-        if (i > 0 && w.m->def.speed > 0) {
-          double left = w.m->def.speed * step;
-          for (int guard = 0; left > 0 && guard < 10000; ++guard) {
-            const Vec2 target = w.m->def.route[w.next];
-            const double dist = (target - w.pos).norm();
-            if (dist > left) { w.pos += (target - w.pos) * (left / dist); break; }
-            left -= dist;
-            w.pos = target;
-            next_waypoint(w.m->def, w.next, w.direction);
-          }
-        }
+        if (i > 0 && w.m->def.speed > 0) advance_on_route(w.m->def, w.m->def.speed * step, w.pos, w.next, w.direction);
         busy = busy || (std::abs(w.pos.x() - c.x()) < w.hx && std::abs(w.pos.y() - c.y()) < w.hy);
       }
       run = busy ? 0 : run + 1;

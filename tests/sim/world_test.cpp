@@ -56,6 +56,15 @@ moving_obstacles:
   - {size: [4, 12], height: 90, route: [[200, 60], [200, 170]], speed: 1.5}
 )";
 
+// A 200 m x 100 m world split by a 100 m wall at x = 96..104 with one 12 m gap (y = 44..56).
+const char* kWallWithGap = R"(
+world: {width: 200, height: 100, cell: 2}
+map:
+  polygons:
+    - {box: [96, 0, 104, 44], height: 100}
+    - {box: [96, 56, 104, 100], height: 100}
+)";
+
 }  // namespace
 
 TEST(World, SameScenarioSameEventLog) {
@@ -148,12 +157,7 @@ TEST(World, MovingObstacleAcrossTheCorridorIsNeverHit) {
   // scenario allows). The in-flight checks follow its published route, turns
   // included (with its velocity alone they missed the turns, and drones were
   // hit above 2.2 m/s).
-  sim::World w(scenario(R"(
-world: {width: 200, height: 100, cell: 2}
-map:
-  polygons:
-    - {box: [96, 0, 104, 44], height: 100}
-    - {box: [96, 56, 104, 100], height: 100}
+  sim::World w(scenario(std::string(kWallWithGap) + R"(
 bases:
   - {position: [10, 50], drones: 3}
 perception: {radius: 60, time: 1}
@@ -387,12 +391,7 @@ TEST(World, TakesAnotherLayerWhenMoversBlockItsOwn) {
   // gap. On the low layer only the crane is in the way, and it does not move
   // on: the drone climbs to the layer above it instead of waiting there for
   // ever (homebound) or giving the order up (outbound).
-  sim::World w(scenario(R"(
-world: {width: 200, height: 100, cell: 2}
-map:
-  polygons:
-    - {box: [96, 0, 104, 44], height: 100}
-    - {box: [96, 56, 104, 100], height: 100}
+  sim::World w(scenario(std::string(kWallWithGap) + R"(
 bases:
   - {position: [10, 50], drones: 1}
 perception: {radius: 60, time: 1}

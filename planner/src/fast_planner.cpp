@@ -25,21 +25,13 @@ using detail::Pt;
 
 class FastPlanner final : public PlannerImpl {
  public:
+  // A node is named by its lattice index Y * (W + 1) + X, so a map's node data
+  // is the occupancy's own corner masks and building one allocates two arrays.
   FastPlanner(const Grid& grid, bool allow_squeeze) : occ_(grid, allow_squeeze) {
-    const int W = occ_.width(), H = occ_.height();
-    node_at_.assign(static_cast<std::size_t>(W + 1) * static_cast<std::size_t>(H + 1), -1);
-    // Count, size every array once (a fresh planner's allocations are much of
-    // a small map's cost), then fill.
-    std::size_t count = 0;
-    for (int Y = 0; Y <= H; ++Y)
-      for (int X = 0; X <= W; ++X) count += is_node(X, Y);
-    pos_.reserve(count);
-    quad_.reserve(count);
-    looked_.reserve(count);
-    list_of_.reserve(count);
-    for (int Y = 0; Y <= H; ++Y)
-      for (int X = 0; X <= W; ++X)
-        if (is_node(X, Y)) add_node(X, Y);
+    const std::size_t points = static_cast<std::size_t>(occ_.width() + 1) * static_cast<std::size_t>(occ_.height() + 1);
+    looked_.assign(points, 0);
+    list_of_.assign(points, kNoList);
+    live_nodes_ = count_nodes(0, 0, occ_.width(), occ_.height());
   }
 
   const detail::Occupancy& occupancy() const override { return occ_; }
@@ -47,8 +39,8 @@ class FastPlanner final : public PlannerImpl {
   double warm_up() override {
     const auto t0 = std::chrono::steady_clock::now();
     q_ = &scratch();
-    for (std::uint32_t id = 0; id < pos_.size(); ++id) {
-      if (node_at_[lattice(static_cast<int>(pos_[id].x), static_cast<int>(pos_[id].y))] != static_cast<std::int32_t>(id)) continue;
+    for (std::uint32_t id = 0; id < looked_.size(); ++id) {
+      if (!is_node(id)) continue;
       looked_[id] = 1;
       if (list_of_[id] == kNoList) build_edges(id);
     }
@@ -56,37 +48,27 @@ class FastPlanner final : public PlannerImpl {
   }
 
   void changed(const Grid& grid, int x0, int y0, int x1, int y1) override {
-    occ_.refresh(grid, y0, y1);
     const int W = occ_.width(), H = occ_.height();
-    // Lattice points around the changed cells may change class.
-    for (int Y = std::max(0, y0); Y <= std::min(H, y1 + 1); ++Y)
-      for (int X = std::max(0, x0); X <= std::min(W, x1 + 1); ++X) {
-        std::int32_t& id = node_at_[lattice(X, Y)];
-        const bool want = is_node(X, Y);
-        if (want && id < 0) {
-          add_node(X, Y);
-        } else if (want && quad_[static_cast<std::size_t>(id)] != occ_.quad_mask(X, Y)) {
-          // Still a corner, but its obstacle turned: its tangents differ.
-          quad_[static_cast<std::size_t>(id)] = occ_.quad_mask(X, Y);
-          drop_edges(static_cast<std::uint32_t>(id));
-        } else if (!want && id >= 0) {
-          --live_nodes_;
-          drop_edges(static_cast<std::uint32_t>(id));
-          free_ids_.push_back(static_cast<std::uint32_t>(id));  // reused by the next corner
-          id = -1;
-        }
-      }
+    const int X0 = std::max(0, x0), Y0 = std::max(0, y0), X1 = std::min(W, x1 + 1), Y1 = std::min(H, y1 + 1);
+    live_nodes_ -= count_nodes(X0, Y0, X1, Y1);
+    occ_.refresh(grid, y0, y1);
+    live_nodes_ += count_nodes(X0, Y0, X1, Y1);
+    // Lattice points around the changed cells may change class: they start
+    // afresh. (Their own scans looked at the change and go below.)
+    for (int Y = Y0; Y <= Y1; ++Y)
+      for (int X = X0; X <= X1; ++X) looked_[lattice(X, Y)] = 0;
     // Every cached scan that looked at the changed area is stale.
-    for (std::uint32_t id = 0; id < list_of_.size(); ++id) {
-      if (list_of_[id] == kNoList) continue;
-      const Box& b = lists_[list_of_[id]].box;
+    for (std::uint32_t slot = 0; slot < lists_.size(); ++slot) {
+      const EdgeList& l = lists_[slot];
+      if (l.owner == kNoList) continue;
+      const Box& b = l.box;
       if (b.x1 < x0 || b.x0 > x1 + 1 || b.y1 < y0 || b.y0 > y1 + 1) continue;
-      drop_edges(id);
+      drop_edges(l.owner);
     }
   }
 
   void plan(Pt s, Pt d, PlanResult& out) override {
-    const std::size_t n = pos_.size();
+    const std::size_t n = looked_.size();
     S_ = static_cast<std::uint32_t>(n);
     D_ = S_ + 1;
     s_ = s;
@@ -135,7 +117,7 @@ class FastPlanner final : public PlannerImpl {
     }
     out.status = Status::found;
     std::vector<Pt> rev;
-    for (std::uint32_t v = D_; v != S_; v = search_(v).parent) rev.push_back(v == D_ ? d : pos_[v]);
+    for (std::uint32_t v = D_; v != S_; v = search_(v).parent) rev.push_back(v == D_ ? d : pos(v));
     rev.push_back(s);
     out.waypoints.clear();
     for (auto it = rev.rbegin(); it != rev.rend(); ++it) out.waypoints.emplace_back(it->x, it->y);
@@ -155,31 +137,25 @@ class FastPlanner final : public PlannerImpl {
   std::size_t lattice(int X, int Y) const {
     return static_cast<std::size_t>(Y) * static_cast<std::size_t>(occ_.width() + 1) + static_cast<std::size_t>(X);
   }
+  Pt pos(std::uint32_t v) const {
+    const std::uint32_t w1 = static_cast<std::uint32_t>(occ_.width()) + 1;
+    return {double(v % w1), double(v / w1)};
+  }
+  std::uint8_t quad(std::uint32_t v) const { return occ_.quad_mask_at(v); }
   // A convex corner (one of the four cells blocked) or, with the squeeze, a
   // pinch: a table over the four-cell mask, since a random map makes this
   // branch unpredictable at every lattice point.
-  bool is_node(int X, int Y) const {
+  bool is_node(std::uint32_t v) const {
     constexpr std::uint16_t convex = 1u << detail::kQ0 | 1u << detail::kQ1 | 1u << detail::kQ2 | 1u << detail::kQ3;
     constexpr std::uint16_t pinch = 1u << (detail::kQ0 | detail::kQ2) | 1u << (detail::kQ1 | detail::kQ3);
     const std::uint16_t nodes = occ_.allow_squeeze() ? convex | pinch : convex;
-    return (nodes >> occ_.quad_mask(X, Y)) & 1u;
+    return (nodes >> quad(v)) & 1u;
   }
-  void add_node(int X, int Y) {
-    ++live_nodes_;
-    if (!free_ids_.empty()) {
-      const std::uint32_t id = free_ids_.back();
-      free_ids_.pop_back();
-      node_at_[lattice(X, Y)] = static_cast<std::int32_t>(id);
-      pos_[id] = {double(X), double(Y)};
-      quad_[id] = occ_.quad_mask(X, Y);
-      looked_[id] = 0;
-      return;
-    }
-    node_at_[lattice(X, Y)] = static_cast<std::int32_t>(pos_.size());
-    pos_.push_back({double(X), double(Y)});
-    quad_.push_back(occ_.quad_mask(X, Y));
-    looked_.push_back(0);
-    list_of_.push_back(kNoList);
+  std::size_t count_nodes(int X0, int Y0, int X1, int Y1) const {
+    std::size_t n = 0;
+    for (int Y = Y0; Y <= Y1; ++Y)
+      for (int X = X0; X <= X1; ++X) n += is_node(static_cast<std::uint32_t>(lattice(X, Y)));
+    return n;
   }
   void drop_edges(std::uint32_t id) {
     if (list_of_[id] == kNoList) return;
@@ -187,10 +163,11 @@ class FastPlanner final : public PlannerImpl {
     edge_count_ -= l.edges.size();
     l.edges.clear();
     l.edges.shrink_to_fit();
+    l.owner = kNoList;
     free_lists_.push_back(list_of_[id]);
     list_of_[id] = kNoList;
   }
-  Pt at(std::uint32_t v) const { return v == S_ ? s_ : v == D_ ? d_ : pos_[v]; }
+  Pt at(std::uint32_t v) const { return v == S_ ? s_ : v == D_ ? d_ : pos(v); }
 
   void relax(std::uint32_t v, double gv, std::uint32_t from, Pt pv) {
     ++relaxed_;
@@ -218,7 +195,7 @@ class FastPlanner final : public PlannerImpl {
       const double gu = search_(u).g;
       if (!closed(search_(D_)) && taut(u, pp, pu, d_) && segment_free(occ_, pu, d_)) relax(D_, gu + detail::dist(pu, d_), u, d_);
       for_each_edge_in_wedge(u, from, to, [&](std::uint32_t v) {
-        const Pt pv = pos_[v];
+        const Pt pv = pos(v);
         if (!closed(search_(v)) && taut(u, pp, pu, pv)) relax(v, gu + detail::dist(pu, pv), u, pv);
       });
       return;
@@ -252,10 +229,9 @@ class FastPlanner final : public PlannerImpl {
     const double gu = search_(u).g;
     const Pt pp = all ? pu : pos_or_s(search_(u).parent);
     auto corner = [&](int X, int Y) {
-      const std::int32_t v = node_at_[lattice(X, Y)];
+      const auto v = static_cast<std::uint32_t>(lattice(X, Y));
       const Pt pv{double(X), double(Y)};
-      if (v >= 0 && tangent(std::uint32_t(v), X - pu.x, Y - pu.y) && (all || taut(u, pp, pu, pv)))
-        relax(std::uint32_t(v), gu + detail::dist(pu, pv), u, pv);
+      if (is_node(v) && tangent(v, X - pu.x, Y - pu.y) && (all || taut(u, pp, pu, pv))) relax(v, gu + detail::dist(pu, pv), u, pv);
     };
     for (int dir : {+1, -1}) {
       if (!in_wedge(dir, 0)) continue;
@@ -264,7 +240,7 @@ class FastPlanner final : public PlannerImpl {
       if (d_.y == pu.y && (d_.x - pu.x) * dir > 0 && segment_free(occ_, pu, d_)) relax(D_, gu + detail::dist(pu, d_), u, d_);
     }
   }
-  Pt pos_or_s(std::uint32_t v) const { return v == S_ ? s_ : pos_[v]; }
+  Pt pos_or_s(std::uint32_t v) const { return v == S_ ? s_ : pos(v); }
 
   // Pseudo-angle in [0, 4), increasing counter-clockwise from +x: monotone in
   // the true angle and free of trigonometry.
@@ -287,14 +263,14 @@ class FastPlanner final : public PlannerImpl {
     }
     list_of_[u] = slot;
     EdgeList& l = lists_[slot];
-    const Pt pu = pos_[u];
+    l.owner = u;
+    const Pt pu = pos(u);
     const int W = occ_.width(), H = occ_.height();
     l.box = {static_cast<int>(pu.x) - 1, static_cast<int>(pu.y) - 1, static_cast<int>(pu.x) + 1, static_cast<int>(pu.y) + 1};
     auto corner = [&](int X, int Y) {
-      const std::int32_t v = node_at_[lattice(X, Y)];
+      const auto v = static_cast<std::uint32_t>(lattice(X, Y));
       const double dx = X - pu.x, dy = Y - pu.y;
-      if (v >= 0 && std::uint32_t(v) != u && tangent(u, dx, dy) && tangent(std::uint32_t(v), dx, dy))
-        l.edges.push_back({diamond(dx, dy), std::uint32_t(v)});
+      if (is_node(v) && v != u && tangent(u, dx, dy) && tangent(v, dx, dy)) l.edges.push_back({diamond(dx, dy), v});
     };
     std::vector<detail::Cone>& cones = q_->kids;
     thread_local std::vector<detail::Cone> next;
@@ -372,10 +348,9 @@ class FastPlanner final : public PlannerImpl {
     const double g = search_(c.root).g;
     const Pt pp = c.root == S_ ? r : pos_or_s(search_(c.root).parent);
     auto corner = [&](int X, int Y) {
-      const std::int32_t v = node_at_[lattice(X, Y)];
+      const auto v = static_cast<std::uint32_t>(lattice(X, Y));
       const Pt pv{double(X), double(Y)};
-      if (v >= 0 && tangent(std::uint32_t(v), X - r.x, Y - r.y) && (c.root == S_ || taut(c.root, pp, r, pv)))
-        relax(std::uint32_t(v), g + detail::dist(r, pv), c.root, pv);
+      if (is_node(v) && tangent(v, X - r.x, Y - r.y) && (c.root == S_ || taut(c.root, pp, r, pv))) relax(v, g + detail::dist(r, pv), c.root, pv);
     };
     while (true) {
       if (!closed(search_(D_))) check_target(c, r, g);
@@ -431,7 +406,7 @@ class FastPlanner final : public PlannerImpl {
   // The line through node v with direction (dx, dy) is tangent to the blocked
   // cells at v: it enters none of them near v.
   bool tangent(std::uint32_t v, double dx, double dy) const {
-    const std::uint8_t m = quad_[v];
+    const std::uint8_t m = quad(v);
     const double p = dx * dy;
     if ((m & (detail::kQ0 | detail::kQ2)) && p > 0) return false;
     if ((m & (detail::kQ1 | detail::kQ3)) && p < 0) return false;
@@ -445,7 +420,7 @@ class FastPlanner final : public PlannerImpl {
     const double turn = ax * by - ay * bx;
     if (turn == 0) return ax * bx + ay * by > 0;  // straight on
     static constexpr double qx[4] = {1, -1, -1, 1}, qy[4] = {1, 1, -1, -1};
-    const std::uint8_t m = quad_[u];
+    const std::uint8_t m = quad(u);
     for (int q = 0; q < 4; ++q) {
       if (!(m & (1u << q))) continue;
       const double c1 = bx * qy[q] - by * qx[q];    // b x q
@@ -467,7 +442,7 @@ class FastPlanner final : public PlannerImpl {
     to = a;
     bool any = false;
     for (int q = 0; q < 4; ++q) {
-      if (!(quad_[u] & (1u << q))) continue;
+      if (!(quad(u) & (1u << q))) continue;
       const double side = a.x * qy[q] - a.y * qx[q];
       // The cell's edges at u: clockwise and counter-clockwise of its diagonal.
       if (side > 0) { to = {(qx[q] + qy[q]) / 2, (qy[q] - qx[q]) / 2}; any = true; }
@@ -477,10 +452,6 @@ class FastPlanner final : public PlannerImpl {
   }
 
   detail::Occupancy occ_;
-  std::vector<std::int32_t> node_at_;
-  std::vector<Pt> pos_;
-  std::vector<std::uint8_t> quad_;
-  std::vector<std::uint32_t> free_ids_;  // slots of corners that went away
   std::size_t live_nodes_ = 0;
   // Cached tangent edges of corners expanded more than once.
   struct Edge {
@@ -491,6 +462,7 @@ class FastPlanner final : public PlannerImpl {
     int x0 = 0, y0 = 0, x1 = 0, y1 = 0;
   };
   struct EdgeList {
+    std::uint32_t owner = 0;  // node whose edges these are, kNoList once freed
     std::vector<Edge> edges;
     Box box;  // cells the scan looked at
   };

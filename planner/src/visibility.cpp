@@ -8,9 +8,15 @@ namespace autodrone::planner::detail {
 Occupancy::Occupancy(const Grid& grid, bool allow_squeeze)
     : w_(grid.width()), h_(grid.height()), stride_(static_cast<std::size_t>(grid.width()) + 2), squeeze_(allow_squeeze) {
   cells_.assign(stride_ * (static_cast<std::size_t>(h_) + 2), 1);
-  runs_.resize(static_cast<std::size_t>(h_));
-  pinches_.resize(static_cast<std::size_t>(h_) + 1);
-  masks_.assign(static_cast<std::size_t>(w_ + 1) * static_cast<std::size_t>(h_ + 1), 0);
+  run_cap_ = static_cast<std::size_t>(w_) / 2 + 2;
+  runs_.resize(run_cap_ * static_cast<std::size_t>(h_));
+  run_count_.assign(static_cast<std::size_t>(h_), 0);
+  if (!squeeze_) {
+    pinch_cap_ = static_cast<std::size_t>(w_) + 2;
+    pinches_.resize(pinch_cap_ * (static_cast<std::size_t>(h_) + 1));
+    pinch_count_.assign(static_cast<std::size_t>(h_) + 1, 0);
+  }
+  masks_.resize(static_cast<std::size_t>(w_ + 1) * static_cast<std::size_t>(h_ + 1));
   refresh(grid, 0, h_ - 1);
 }
 
@@ -19,45 +25,45 @@ void Occupancy::refresh(const Grid& grid, int y0, int y1) {
   y1 = std::min(h_ - 1, y1);
   for (int y = y0; y <= y1; ++y) {
     const auto src = grid.blocked_row(y);
-    std::copy(src.begin(), src.end(), &cells_[static_cast<std::size_t>(y + 1) * stride_ + 1]);
+    std::uint8_t* dst = &cells_[static_cast<std::size_t>(y + 1) * stride_ + 1];
+    for (std::size_t x = 0; x < src.size(); ++x) dst[x] = src[x] != 0;
   }
   for (int y = y0; y <= y1; ++y) rebuild_row(y);
   for (int Y = y0; Y <= y1 + 1; ++Y) rebuild_line(Y);
 }
 
 void Occupancy::rebuild_row(int row) {
-  auto& runs = runs_[static_cast<std::size_t>(row)];
-  runs.clear();
   // A run starts at a free cell after a blocked one and ends at a blocked cell
-  // after a free one; the padded border makes both exist. Branch-free counting
-  // first, to size the row once.
+  // after a free one; the padded border makes both exist. Branch-free: a random
+  // map makes every such branch a coin toss. Each slot is written until its
+  // run is complete; the spare slot at the end of the row takes the last writes.
   const std::uint8_t* c = &cells_[static_cast<std::size_t>(row + 1) * stride_ + 1];  // c[-1], c[w_] are border
-  std::size_t count = 0;
-  for (int x = 0; x < w_; ++x) count += static_cast<std::size_t>(c[x - 1] & ~c[x] & 1);
-  runs.resize(count);
-  std::size_t i = 0;
+  Run* runs = runs_.data() + static_cast<std::size_t>(row) * run_cap_;
+  std::size_t begins = 0, ends = 0;
   for (int x = 0; x < w_; ++x) {
-    if (c[x - 1] && !c[x]) runs[i].begin = x;
-    if (!c[x] && c[x + 1]) runs[i++].end = x + 1;
+    runs[begins].begin = x;
+    begins += static_cast<std::size_t>(c[x - 1] & (c[x] ^ 1));
+    runs[ends].end = x + 1;
+    ends += static_cast<std::size_t>((c[x] ^ 1) & c[x + 1]);
   }
+  run_count_[static_cast<std::size_t>(row)] = static_cast<std::uint32_t>(ends);
 }
 
 void Occupancy::rebuild_line(int Y) {
   const std::uint8_t* above = &cells_[static_cast<std::size_t>(Y + 1) * stride_];  // cells (X-1.., Y)
   const std::uint8_t* below = &cells_[static_cast<std::size_t>(Y) * stride_];      // cells (X-1.., Y-1)
   std::uint8_t* masks = &masks_[static_cast<std::size_t>(Y) * static_cast<std::size_t>(w_ + 1)];
-  auto& p = pinches_[static_cast<std::size_t>(Y)];
-  p.clear();
   // Padded index X + 1 is cell X, index X is cell X - 1.
-  bool any_pinch = false;
+  for (int X = 0; X <= w_; ++X)
+    masks[X] = static_cast<std::uint8_t>(above[X + 1] | above[X] << 1 | below[X] << 2 | below[X + 1] << 3);
+  if (squeeze_) return;
+  int* p = pinches_.data() + static_cast<std::size_t>(Y) * pinch_cap_;
+  std::size_t n = 0;
   for (int X = 0; X <= w_; ++X) {
-    const auto m = static_cast<std::uint8_t>(above[X + 1] * kQ0 | above[X] * kQ1 | below[X] * kQ2 | below[X + 1] * kQ3);
-    masks[X] = m;
-    any_pinch |= m == (kQ0 | kQ2) || m == (kQ1 | kQ3);
+    p[n] = X;
+    n += static_cast<std::size_t>(masks[X] == (kQ0 | kQ2) || masks[X] == (kQ1 | kQ3));
   }
-  if (any_pinch)
-    for (int X = 0; X <= w_; ++X)
-      if (is_pinch(X, Y)) p.push_back(X);
+  pinch_count_[static_cast<std::size_t>(Y)] = static_cast<std::uint32_t>(n);
 }
 
 bool Occupancy::point_free(Pt p) const { return point_in_free_cells(*this, p, squeeze_); }

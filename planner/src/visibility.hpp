@@ -48,14 +48,23 @@ class Occupancy {
   std::uint8_t quad_mask(int X, int Y) const {
     return masks_[static_cast<std::size_t>(Y) * static_cast<std::size_t>(w_ + 1) + static_cast<std::size_t>(X)];
   }
+  /// quad_mask(X, Y) by lattice index Y * (width + 1) + X.
+  std::uint8_t quad_mask_at(std::size_t lattice) const { return masks_[lattice]; }
   /// Blocked cells touch only diagonally at (X, Y).
   bool is_pinch(int X, int Y) const {
     std::uint8_t m = quad_mask(X, Y);
     return m == (kQ0 | kQ2) || m == (kQ1 | kQ3);
   }
   /// Sorted x of the pinch points on lattice line y = Y.
-  std::span<const int> pinches_on_line(int Y) const { return pinches_[static_cast<std::size_t>(Y)]; }
-  std::span<const Run> runs(int row) const { return runs_[static_cast<std::size_t>(row)]; }
+  /// (Kept only without the squeeze: with it, pinches are no obstacle.)
+  std::span<const int> pinches_on_line(int Y) const {
+    const std::size_t y = static_cast<std::size_t>(Y);
+    return {pinches_.data() + y * pinch_cap_, pinch_count_[y]};
+  }
+  std::span<const Run> runs(int row) const {
+    const std::size_t y = static_cast<std::size_t>(row);
+    return {runs_.data() + y * run_cap_, run_count_[y]};
+  }
 
   /// True if point p lies in a closed free cell (and, without squeeze, is no pinch).
   bool point_free(Pt p) const;
@@ -70,8 +79,14 @@ class Occupancy {
   bool squeeze_ = true;
   std::vector<std::uint8_t> cells_;
   std::vector<std::uint8_t> masks_;  // quad_mask per lattice point
-  std::vector<std::vector<Run>> runs_;
-  std::vector<std::vector<int>> pinches_;
+  // Rows of runs and lines of pinches in fixed-size slots (the most a row can
+  // hold, plus one for the branch-free fill), so building and changing a map
+  // allocate nothing per row.
+  std::size_t run_cap_ = 0, pinch_cap_ = 0;
+  std::vector<Run> runs_;
+  std::vector<std::uint32_t> run_count_;
+  std::vector<int> pinches_;
+  std::vector<std::uint32_t> pinch_count_;
 };
 
 /// True if the closed segment a-b lies in the closed free cells (see Occupancy).

@@ -32,6 +32,7 @@ class FastPlanner final : public PlannerImpl {
     looked_.assign(points, 0);
     list_of_.assign(points, kNoList);
     live_nodes_ = count_nodes(0, 0, occ_.width(), occ_.height());
+    inv_w1_ = 1.0 / (occ_.width() + 1);
   }
 
   const detail::Occupancy& occupancy() const override { return occ_; }
@@ -137,9 +138,12 @@ class FastPlanner final : public PlannerImpl {
   std::size_t lattice(int X, int Y) const {
     return static_cast<std::size_t>(Y) * static_cast<std::size_t>(occ_.width() + 1) + static_cast<std::size_t>(X);
   }
+  // Lattice index to point. A multiplication by the reciprocal instead of two
+  // integer divisions: (v + 0.5) / (W + 1) is at least 0.5 / (W + 1) from an
+  // integer, far beyond the product's rounding error.
   Pt pos(std::uint32_t v) const {
-    const std::uint32_t w1 = static_cast<std::uint32_t>(occ_.width()) + 1;
-    return {double(v % w1), double(v / w1)};
+    const double Y = std::floor((v + 0.5) * inv_w1_);
+    return {v - Y * (occ_.width() + 1), Y};
   }
   std::uint8_t quad(std::uint32_t v) const { return occ_.quad_mask_at(v); }
   // A convex corner (one of the four cells blocked) or, with the squeeze, a
@@ -327,16 +331,26 @@ class FastPlanner final : public PlannerImpl {
     }
   }
 
-  // Lower bound on a path from root r through the cone's interval [xa, xb] on
-  // line Y (the cone heads in direction dir) to D: D reflected over the line
-  // if it lies behind it; the sum of distances is convex along the line, so the
-  // clamped crossing point is its minimum.
-  double through_interval(Pt r, double xa, double xb, double Y, int dir) const {
+  // Lower bound on a path from root r through a cone's interval [xa, xb] on
+  // line Y (the cone heading in direction dir) to D: D reflected over the line
+  // if it lies behind it. The sum of distances is convex along the line, so
+  // the crossing point clamped into the interval is its minimum. What depends
+  // only on the line is set up once for all the cones crossing it.
+  struct LineBound {
+    Pt r, target;          // root, D or its mirror image
+    double best_x, best;   // unclamped crossing and the straight distance
+    double Y;
+    double through(double xa, double xb) const {
+      if (xa <= best_x && best_x <= xb) return best;
+      const Pt p{std::clamp(best_x, xa, xb), Y};
+      return detail::dist(r, p) + detail::dist(p, target);
+    }
+  };
+  LineBound line_bound(Pt r, double Y, int dir) const {
     const double ty = (d_.y - Y) * dir >= 0 ? d_.y : 2 * Y - d_.y;
-    double x = r.x + (d_.x - r.x) * (Y - r.y) / (ty - r.y);
-    x = std::clamp(x, xa, xb);
-    const Pt p{x, Y};
-    return detail::dist(r, p) + detail::dist(p, {d_.x, ty});
+    LineBound b{r, {d_.x, ty}, r.x + (d_.x - r.x) * (Y - r.y) / (ty - r.y), 0, Y};
+    b.best = detail::dist(r, b.target);
+    return b;
   }
 
   // Takes cone c across its next strip: D in the strip, nodes on the far line;
@@ -360,10 +374,11 @@ class FastPlanner final : public PlannerImpl {
       if (q_->kids.empty() || nj < 0 || nj >= H) return;
       const double Y = c.dir > 0 ? nj : nj + 1.0;
       const double h1 = std::abs(Y - r.y);
-      const double top = heap_().empty() ? std::numeric_limits<double>::infinity() : heap_().items[0].first;
+      const double top = heap_().empty() ? std::numeric_limits<double>::infinity() : heap_().top();
+      const LineBound bound = line_bound(r, Y, c.dir);
       if (q_->kids.size() == 1) {
         const detail::Cone& k = q_->kids[0];
-        const double f = g + through_interval(r, r.x + k.lo.n / k.lo.d * h1, r.x + k.hi.n / k.hi.d * h1, Y, c.dir);
+        const double f = g + bound.through(r.x + k.lo.n / k.lo.d * h1, r.x + k.hi.n / k.hi.d * h1);
         if (f <= top) {  // it would be the next pop: no need to queue it
           c.cone = k;
           c.j = nj;
@@ -373,7 +388,7 @@ class FastPlanner final : public PlannerImpl {
         return;
       }
       for (const detail::Cone& k : q_->kids)
-        push_cone(k, c.root, nj, c.dir, g + through_interval(r, r.x + k.lo.n / k.lo.d * h1, r.x + k.hi.n / k.hi.d * h1, Y, c.dir));
+        push_cone(k, c.root, nj, c.dir, g + bound.through(r.x + k.lo.n / k.lo.d * h1, r.x + k.hi.n / k.hi.d * h1));
       return;
     }
   }
@@ -453,6 +468,7 @@ class FastPlanner final : public PlannerImpl {
 
   detail::Occupancy occ_;
   std::size_t live_nodes_ = 0;
+  double inv_w1_ = 1;
   // Cached tangent edges of corners expanded more than once.
   struct Edge {
     float key;  // direction from the node as a pseudo-angle (see diamond)
@@ -485,7 +501,7 @@ class FastPlanner final : public PlannerImpl {
     std::vector<NodeSearch> search;
     std::vector<ConeNode> cones;
     std::vector<detail::Cone> kids;
-    detail::MinHeap heap;
+    detail::RadixHeap heap;
     std::uint32_t query = 0;
   };
   static constexpr std::uint32_t kMaxQuery = 0x7fffffffu;
@@ -494,7 +510,7 @@ class FastPlanner final : public PlannerImpl {
     return s;
   }
   NodeSearch& search_(std::uint32_t v) { return q_->search[v]; }
-  detail::MinHeap& heap_() { return q_->heap; }
+  detail::RadixHeap& heap_() { return q_->heap; }
   bool closed(const NodeSearch& n) const { return n.stamp == 2 * query_ + 1; }
   Scratch* q_ = nullptr;
   std::uint32_t query_ = 0, S_ = 0, D_ = 0;

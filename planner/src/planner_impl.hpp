@@ -3,6 +3,8 @@
 #include "visibility.hpp"
 
 #include <algorithm>
+#include <array>
+#include <bit>
 #include <chrono>
 #include <cstdint>
 #include <vector>
@@ -79,6 +81,71 @@ struct MinHeap {
     }
     return {top.first, top.second};
   }
+};
+
+/// Radix heap of (key, id) for a search whose keys never fall below the last
+/// key popped (A* with a consistent heuristic): a push is an append, and an
+/// item moves between buckets at most a few times before it is popped. Keys
+/// are non-negative doubles, whose bit patterns order like the numbers; a key
+/// pushed below the last pop (by a rounding, never by more) counts as equal to
+/// it. Items of equal key pop last in, first out: deterministic.
+class RadixHeap {
+ public:
+  struct Item {
+    double key;
+    std::uint32_t id;
+  };
+  void clear() {
+    for (std::uint64_t m = used_; m; m &= m - 1) buckets_[static_cast<std::size_t>(std::countr_zero(m))].clear();
+    used_ = 0;
+    last_ = 0;
+    last_bits_ = 0;
+  }
+  bool empty() const { return used_ == 0; }
+  void push(double key, std::uint32_t id) {
+    if (!(key > last_)) key = last_;
+    const std::size_t b = bucket_of(bits(key));
+    if (!(used_ >> b & 1) || key < min_[b]) min_[b] = key;
+    used_ |= std::uint64_t{1} << b;
+    buckets_[b].push_back({key, id});
+  }
+  /// The least key (the heap must not be empty).
+  double top() const { return min_[static_cast<std::size_t>(std::countr_zero(used_))]; }
+  /// Removes and returns an item of least key (the heap must not be empty).
+  Item pop() {
+    if (!(used_ & 1)) {
+      // The least key becomes the reference, and the items of its bucket
+      // spread into lower buckets by their first bit that differs from it.
+      const std::size_t i = static_cast<std::size_t>(std::countr_zero(used_));
+      last_ = min_[i];
+      last_bits_ = bits(last_);
+      used_ &= ~(std::uint64_t{1} << i);
+      std::vector<Item>& from = buckets_[i];
+      for (const Item& it : from) {
+        const std::size_t b = bucket_of(bits(it.key));
+        if (!(used_ >> b & 1) || it.key < min_[b]) min_[b] = it.key;
+        used_ |= std::uint64_t{1} << b;
+        buckets_[b].push_back(it);
+      }
+      from.clear();
+    }
+    std::vector<Item>& zero = buckets_[0];
+    const Item it = zero.back();
+    zero.pop_back();
+    if (zero.empty()) used_ &= ~std::uint64_t{1};
+    return it;
+  }
+
+ private:
+  static std::uint64_t bits(double k) { return std::bit_cast<std::uint64_t>(k); }
+  std::size_t bucket_of(std::uint64_t b) const {
+    return b == last_bits_ ? 0 : static_cast<std::size_t>(64 - std::countl_zero(b ^ last_bits_));
+  }
+  std::array<std::vector<Item>, 65> buckets_;
+  std::array<double, 65> min_{};
+  std::uint64_t used_ = 0;  // bit b: bucket b holds items (buckets 0..63; 64 never occurs for keys >= 0)
+  double last_ = 0;
+  std::uint64_t last_bits_ = 0;
 };
 }  // namespace detail
 }  // namespace autodrone::planner

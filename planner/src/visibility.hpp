@@ -6,6 +6,7 @@
 
 #include "autodrone/planner/grid.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <span>
@@ -61,6 +62,11 @@ class Occupancy {
     const std::size_t y = static_cast<std::size_t>(Y);
     return {pinches_.data() + y * pinch_cap_, pinch_count_[y]};
   }
+  /// Index in runs(row) of the first run whose end is >= x (runs(row).size() if none).
+  std::size_t first_run_ending_from(int row, double x) const {
+    const double k = std::clamp(std::ceil(x) - 1, 0.0, static_cast<double>(w_));
+    return ends_upto_[static_cast<std::size_t>(row) * static_cast<std::size_t>(w_ + 1) + static_cast<std::size_t>(k)];
+  }
   std::span<const Run> runs(int row) const {
     const std::size_t y = static_cast<std::size_t>(row);
     return {runs_.data() + y * run_cap_, run_count_[y]};
@@ -85,6 +91,7 @@ class Occupancy {
   std::size_t run_cap_ = 0, pinch_cap_ = 0;
   std::vector<Run> runs_;
   std::vector<std::uint32_t> run_count_;
+  std::vector<std::uint32_t> ends_upto_;  // per row and lattice x: how many runs end at or before x
   std::vector<int> pinches_;
   std::vector<std::uint32_t> pinch_count_;
 };

@@ -49,7 +49,7 @@ void cross_strip(const Occupancy& occ, Pt r, int dir, int j, const Cone& c, Corn
     if (c.hi.d > 0) { double u = c.hi.n / c.hi.d; xmax = r.x + std::max(u * h0, u * h1) + 1e-7; }
   }
   const std::size_t first = out.size();
-  auto it = std::lower_bound(runs.begin(), runs.end(), xmin, [](const Run& run, double x) { return run.end < x; });
+  auto it = runs.begin() + static_cast<std::ptrdiff_t>(occ.first_run_ending_from(j, xmin));
   for (; it != runs.end() && it->begin <= xmax; ++it) {
     Cone k = c;
     auto raise_lo = [&](Slope s) {

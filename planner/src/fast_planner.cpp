@@ -120,8 +120,20 @@ class FastPlanner final : public PlannerImpl {
     std::vector<Pt> rev;
     for (std::uint32_t v = D_; v != S_; v = search_(v).parent) rev.push_back(v == D_ ? d : pos(v));
     rev.push_back(s);
+    // A chain of collinear corners (line walks hand on at the first node they
+    // meet) is one leg: only real deflections are waypoints. Corners are
+    // lattice points, so the collinearity test is exact.
     out.waypoints.clear();
-    for (auto it = rev.rbegin(); it != rev.rend(); ++it) out.waypoints.emplace_back(it->x, it->y);
+    for (auto it = rev.rbegin(); it != rev.rend(); ++it) {
+      const std::size_t m = out.waypoints.size();
+      if (m >= 2) {
+        const Vec2& a = out.waypoints[m - 2];
+        const Vec2& b = out.waypoints[m - 1];
+        const double ux = b.x() - a.x(), uy = b.y() - a.y(), vx = it->x - b.x(), vy = it->y - b.y();
+        if (ux * vy - uy * vx == 0 && ux * vx + uy * vy > 0) out.waypoints.pop_back();
+      }
+      out.waypoints.emplace_back(it->x, it->y);
+    }
   }
 
  private:
@@ -232,10 +244,15 @@ class FastPlanner final : public PlannerImpl {
     if (pu.y != std::floor(pu.y)) return;
     const double gu = search_(u).g;
     const Pt pp = all ? pu : pos_or_s(search_(u).parent);
+    // The walk stops at the first node: any corner beyond it is reached at
+    // least as short through it (straight on is in every node's wedge), or
+    // else it is reached shorter from the node's own parent.
     auto corner = [&](int X, int Y) {
       const auto v = static_cast<std::uint32_t>(lattice(X, Y));
+      if (!is_node(v)) return false;
       const Pt pv{double(X), double(Y)};
-      if (is_node(v) && tangent(v, X - pu.x, Y - pu.y) && (all || taut(u, pp, pu, pv))) relax(v, gu + detail::dist(pu, pv), u, pv);
+      if (all || taut(u, pp, pu, pv)) relax(v, gu + detail::dist(pu, pv), u, pv);
+      return true;
     };
     for (int dir : {+1, -1}) {
       if (!in_wedge(dir, 0)) continue;

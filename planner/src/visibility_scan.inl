@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <type_traits>
 
 namespace autodrone::planner::detail {
 
@@ -109,7 +110,8 @@ inline int first_strip(Pt r, int dir) {
 
 /// Walks the lattice line through root r (r.y an integer) in direction dir
 /// (+1: +x, -1: -x) as far as the drone can fly along it, calling corner(X, Y)
-/// for every lattice point passed that touches an obstacle cell.
+/// for every lattice point passed that touches an obstacle cell. A corner
+/// callback returning bool ends the walk by returning true.
 template <class Corner>
 void walk_line(const Occupancy& occ, Pt r, int dir, Corner& corner) {
   const int Y = static_cast<int>(r.y);
@@ -121,7 +123,11 @@ void walk_line(const Occupancy& occ, Pt r, int dir, Corner& corner) {
     const int X = dir > 0 ? c + 1 : c;  // lattice point at the end of this piece
     if (occ.quad_mask(X, Y) == 0) continue;
     if (!occ.allow_squeeze() && occ.is_pinch(X, Y)) break;
-    corner(X, Y);
+    if constexpr (std::is_same_v<decltype(corner(X, Y)), bool>) {
+      if (corner(X, Y)) break;
+    } else {
+      corner(X, Y);
+    }
   }
 }
 

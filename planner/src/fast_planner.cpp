@@ -15,6 +15,7 @@
 #include "planner_impl.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <limits>
 
@@ -32,7 +33,9 @@ class FastPlanner final : public PlannerImpl {
     looked_.assign(points, 0);
     list_of_.assign(points, kNoList);
     live_nodes_ = count_nodes(0, 0, occ_.width(), occ_.height());
-    inv_w1_ = 1.0 / (occ_.width() + 1);
+    const std::uint64_t w1 = static_cast<std::uint64_t>(occ_.width()) + 1;
+    row_shift_ = 31 + static_cast<int>(std::bit_width(w1 - 1));
+    row_magic_ = ((std::uint64_t{1} << row_shift_) + w1 - 1) / w1;
   }
 
   const detail::Occupancy& occupancy() const override { return occ_; }
@@ -85,6 +88,7 @@ class FastPlanner final : public PlannerImpl {
     out.vertices = live_nodes_ + 2;
     out.expanded = 0;
     relaxed_ = 0;
+    bound_ = std::numeric_limits<double>::infinity();
     if (segment_free(occ_, s, d)) {
       out.status = Status::found;
       out.waypoints = {Vec2(s.x, s.y), Vec2(d.x, d.y)};
@@ -150,13 +154,17 @@ class FastPlanner final : public PlannerImpl {
   std::size_t lattice(int X, int Y) const {
     return static_cast<std::size_t>(Y) * static_cast<std::size_t>(occ_.width() + 1) + static_cast<std::size_t>(X);
   }
-  // Lattice index to point. A multiplication by the reciprocal instead of two
-  // integer divisions: (v + 0.5) / (W + 1) is at least 0.5 / (W + 1) from an
-  // integer, far beyond the product's rounding error.
+  // Lattice index to point.
   Pt pos(std::uint32_t v) const {
-    const double Y = std::floor((v + 0.5) * inv_w1_);
-    return {v - Y * (occ_.width() + 1), Y};
+    const std::uint32_t Y = row_of(v);
+    return {double(v - Y * static_cast<std::uint32_t>(occ_.width() + 1)), double(Y)};
   }
+  // v / (W + 1) as a multiply and shift (a division costs several times
+  // more, and this runs for every edge a search looks at). With
+  // 2^l >= W + 1, s = 31 + l and M = ceil(2^s / (W + 1)) <= 2^32, the product
+  // fits 64 bits for v < 2^31 (every lattice index) and its error v / 2^s <
+  // 2^-l <= 1 / (W + 1) never carries a remainder over to the next integer.
+  std::uint32_t row_of(std::uint32_t v) const { return static_cast<std::uint32_t>((std::uint64_t{v} * row_magic_) >> row_shift_); }
   std::uint8_t quad(std::uint32_t v) const { return occ_.quad_mask_at(v); }
   // A convex corner (one of the four cells blocked) or, with the squeeze, a
   // pinch: a table over the four-cell mask, since a random map makes this
@@ -189,10 +197,13 @@ class FastPlanner final : public PlannerImpl {
     ++relaxed_;
     NodeSearch& sv = search_(v);
     if ((sv.stamp >> 1) == query_ && (closed(sv) || sv.g <= gv)) return;
+    const double f = gv + detail::dist(pv, d_);
+    if (f >= bound_) return;  // could pop only after D: never on a shorter path
     sv.stamp = 2 * query_;
     sv.g = gv;
     sv.parent = from;
-    heap_().push(gv + detail::dist(pv, d_), v);
+    if (v == D_) bound_ = gv;
+    heap_().push(f, v);
   }
 
   // Root u was closed. The first time a corner is ever expanded, and always
@@ -210,9 +221,9 @@ class FastPlanner final : public PlannerImpl {
       const Pt pp = pos_or_s(search_(u).parent);
       const double gu = search_(u).g;
       if (!closed(search_(D_)) && taut(u, pp, pu, d_) && segment_free(occ_, pu, d_)) relax(D_, gu + detail::dist(pu, d_), u, d_);
-      for_each_edge_in_wedge(u, from, to, [&](std::uint32_t v) {
+      for_each_edge_in_wedge(u, from, to, [&](std::uint32_t v, bool on_edge) {
         const Pt pv = pos(v);
-        if (!closed(search_(v)) && taut(u, pp, pu, pv)) relax(v, gu + detail::dist(pu, pv), u, pv);
+        if (!closed(search_(v)) && (!on_edge || taut(u, pp, pu, pv))) relax(v, gu + detail::dist(pu, pv), u, pv);
       });
       return;
     }
@@ -324,13 +335,19 @@ class FastPlanner final : public PlannerImpl {
     edge_count_ += l.edges.size();
   }
   // Cached edges of u in the closed wedge from -> to (counter-clockwise, < 180
-  // degrees). The key range is widened past float rounding: callers test
-  // tautness exactly.
+  // degrees): f(v, on_edge). The key range is widened past float rounding;
+  // on_edge marks the edges near the wedge's two bounds, which the caller
+  // tests for tautness exactly (every direction strictly inside is taut).
   template <class F>
   void for_each_edge_in_wedge(std::uint32_t u, Pt from, Pt to, F&& f) const {
     const auto& e = lists_[list_of_[u]].edges;
     constexpr float slack = 1e-5f;
-    const float lo = diamond(from.x, from.y) - slack, hi = diamond(to.x, to.y) + slack;
+    const float k_from = diamond(from.x, from.y), k_to = diamond(to.x, to.y);
+    const float lo = k_from - slack, hi = k_to + slack;
+    auto near = [&](float a, float b) {
+      const float d = std::abs(a - b);
+      return std::min(d, 4 - d) < 3 * slack;
+    };
     auto first_at_least = [&](float a) {
       return std::lower_bound(e.begin(), e.end(), a, [](const Edge& x, float v) { return x.key < v; });
     };
@@ -338,7 +355,7 @@ class FastPlanner final : public PlannerImpl {
       return std::upper_bound(e.begin(), e.end(), a, [](float v, const Edge& x) { return v < x.key; });
     };
     auto run = [&](auto b, auto end) {
-      for (; b != end; ++b) f(b->to);
+      for (; b != end; ++b) f(b->to, near(b->key, k_from) || near(b->key, k_to));
     };
     if (lo <= hi && lo >= 0 && hi < 4) {
       run(first_at_least(lo), first_above(hi));
@@ -396,7 +413,7 @@ class FastPlanner final : public PlannerImpl {
       if (q_->kids.size() == 1) {
         const detail::Cone& k = q_->kids[0];
         const double f = g + bound.through(r.x + k.lo.n / k.lo.d * h1, r.x + k.hi.n / k.hi.d * h1);
-        if (f <= top) {  // it would be the next pop: no need to queue it
+        if (f <= top && f < bound_) {  // it would be the next pop: no need to queue it
           c.cone = k;
           c.j = nj;
           continue;
@@ -410,6 +427,7 @@ class FastPlanner final : public PlannerImpl {
     }
   }
   void push_cone(const detail::Cone& k, std::uint32_t root, int j, int dir, double f) {
+    if (f >= bound_) return;  // as in relax
     heap_().push(f, static_cast<std::uint32_t>(q_->cones.size()) | kConeBit);
     q_->cones.push_back({k, root, j, dir});
   }
@@ -485,7 +503,8 @@ class FastPlanner final : public PlannerImpl {
 
   detail::Occupancy occ_;
   std::size_t live_nodes_ = 0;
-  double inv_w1_ = 1;
+  std::uint64_t row_magic_ = 1;  // see row_of
+  int row_shift_ = 0;
   // Cached tangent edges of corners expanded more than once.
   struct Edge {
     float key;  // direction from the node as a pseudo-angle (see diamond)
@@ -532,6 +551,7 @@ class FastPlanner final : public PlannerImpl {
   Scratch* q_ = nullptr;
   std::uint32_t query_ = 0, S_ = 0, D_ = 0;
   std::size_t relaxed_ = 0;
+  double bound_ = 0;  // this query's shortest way to D found so far (its tentative g), or infinity
   Pt s_, d_;
 };
 

@@ -44,13 +44,18 @@ void check_against_reference(std::uint64_t seed, int maps, int max_side, Counts&
       const reference::Graph ref(rmap, squeeze);
       ap::Planner fast(grid, {ap::Method::fast, squeeze, 0.0});
       ap::Planner paper(grid, {ap::Method::paper, squeeze, 0.0});
+      // Every corner's tangent edges cached: the search that serves a map's
+      // later queries (edges in each wedge, the exact taut test only at its bounds).
+      ap::Planner warm(grid, {ap::Method::fast, squeeze, 0.0});
+      warm.warm_up();
       for (int q = 0; q < 6; ++q) {
         const ap::Vec2 s = random_point(rng, grid.width(), grid.height()), d = random_point(rng, grid.width(), grid.height());
         const double want = ref.shortest(s, d);
-        for (ap::Planner* planner : {&fast, &paper}) {
+        for (ap::Planner* planner : {&fast, &paper, &warm}) {
           const ap::PlanResult r = planner->plan(s, d);
           SCOPED_TRACE(testing::Message() << "seed " << seed << " map " << m << " " << grid.width() << "x" << grid.height()
                                           << " squeeze " << squeeze << " method " << ap::to_string(planner->def().method)
+                                          << (planner == &warm ? " (warmed up)" : "")
                                           << " s (" << s.x() << "," << s.y() << ") d (" << d.x() << "," << d.y() << ")");
           if (want == -2) {
             ASSERT_EQ(r.status, ap::Status::invalid_endpoint);

@@ -215,6 +215,22 @@ int main(int argc, char** argv) {
   for (int o : {40, 80, 160, 320, 640, 1280}) experiment("fig2c", 80, o, panel_c, o);
   fig.close();
   {
+    // The same corner-to-corner query on a planner whose preprocessing is
+    // done (Planner::warm_up caches every corner's tangent edges): the
+    // counterpart of a query on an already built navigation mesh.
+    std::vector<double> warm_q, warm_up_us;
+    for (int k = 0; k < fig2_maps; ++k) {
+      const ap::Grid grid = random_obstacles(80, 1280, 1000 + 80ull * 7 + 1280ull + 100003ull * static_cast<std::uint64_t>(k));
+      ap::Planner planner(grid);
+      warm_up_us.push_back(planner.warm_up());
+      for (int r = 0; r < repeats; ++r) warm_q.push_back(planner.plan({0, 0}, {80, 80}).query_us);
+    }
+    std::printf("== 80 x 80, 1280 obstacle cells, corner to corner after warm_up(): query median %.1f us, p95 %.1f us (warm-up median %.1f ms)\n",
+                median(warm_q), pct(warm_q, 0.95), median(warm_up_us) / 1000);
+    std::ofstream(out_dir + "/fig2_warm.csv") << "g,obstacles,warm_up_median_us,query_median_us,query_p95_us\n"
+                                              << "80,1280," << median(warm_up_us) << "," << median(warm_q) << "," << pct(warm_q, 0.95) << "\n";
+  }
+  {
     std::ostringstream os;
     os << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"1200\" height=\"340\" font-family=\"sans-serif\">\n"
           "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
@@ -297,6 +313,6 @@ int main(int argc, char** argv) {
     std::ofstream(out_dir + "/update.csv") << "g,update_median_us,rebuild_us,rewarm_us\n"
                                            << g << "," << median(upd) << "," << rebuild << "," << rewarm << "\n";
   }
-  std::printf("wrote %s/{fig2.csv,fig2.svg,scale.csv,maps.csv,update.csv}\n", out_dir.c_str());
+  std::printf("wrote %s/{fig2.csv,fig2.svg,fig2_warm.csv,scale.csv,maps.csv,update.csv}\n", out_dir.c_str());
   return 0;
 }

@@ -395,10 +395,14 @@ class FastPlanner final : public PlannerImpl {
     const Pt r = at(c.root);
     const double g = search_(c.root).g;
     const Pt pp = c.root == S_ ? r : pos_or_s(search_(c.root).parent);
+    // Returns whether the corner is a turning point of this root's paths
+    // (cross_strip then skips the corners behind it on the same bound ray).
     auto corner = [&](int X, int Y) {
       const auto v = static_cast<std::uint32_t>(lattice(X, Y));
       const Pt pv{double(X), double(Y)};
-      if (is_node(v) && tangent(v, X - r.x, Y - r.y) && (c.root == S_ || taut(c.root, pp, r, pv))) relax(v, g + detail::dist(r, pv), c.root, pv);
+      if (!(is_node(v) && tangent(v, X - r.x, Y - r.y) && (c.root == S_ || taut(c.root, pp, r, pv)))) return false;
+      relax(v, g + detail::dist(r, pv), c.root, pv);
+      return true;
     };
     while (true) {
       if (!closed(search_(D_))) check_target(c, r, g);

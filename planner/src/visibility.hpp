@@ -111,6 +111,9 @@ struct Slope {
 struct Cone {
   Slope lo{-1, 0}, hi{1, 0};
   bool lo_open = true, hi_open = true;
+  // The bound's ray already passed a corner the search took as a turning
+  // point: corners further along it are reached as short through that one.
+  bool lo_seen = false, hi_seen = false;
 };
 
 /// Takes cone c from root r across cell row j (dir +1 upwards, -1 downwards):

@@ -51,13 +51,17 @@ void cross_strip(const Occupancy& occ, Pt r, int dir, int j, const Cone& c, Corn
   }
   const std::size_t first = out.size();
   auto it = runs.begin() + static_cast<std::ptrdiff_t>(occ.first_run_ending_from(j, xmin));
+  // A corner callback returning bool says whether it took the corner as a
+  // turning point; then corners further along the same bound ray are not
+  // reported (see Cone::lo_seen). A void one is told of every corner.
+  constexpr bool chains = std::is_same_v<decltype(corner(0, 0)), bool>;
   for (; it != runs.end() && it->begin <= xmax; ++it) {
     Cone k = c;
     auto raise_lo = [&](Slope s) {
-      if (slope_less(k.lo, s)) { k.lo = s; k.lo_open = false; }
+      if (slope_less(k.lo, s)) { k.lo = s; k.lo_open = false; k.lo_seen = false; }
     };
     auto lower_hi = [&](Slope s) {
-      if (slope_less(s, k.hi)) { k.hi = s; k.hi_open = false; }
+      if (slope_less(s, k.hi)) { k.hi = s; k.hi_open = false; k.hi_seen = false; }
     };
     raise_lo({it->begin - r.x, h1});
     lower_hi({it->end - r.x, h1});
@@ -67,17 +71,30 @@ void cross_strip(const Occupancy& occ, Pt r, int dir, int j, const Cone& c, Corn
     }
     // The run's ends on the near line are seen through the arriving cone, even
     // when no ray goes on past them; those on the far line through the child.
-    // Without the squeeze a pinch point is an obstacle, not a corner.
-    auto report = [&](int X, int Y) {
-      if (occ.allow_squeeze() || !occ.is_pinch(X, Y)) corner(X, Y);
+    // Without the squeeze a pinch point is an obstacle, not a corner. `lo` says
+    // which bound of the child the corner's ray may be.
+    auto report = [&](int X, int Y, Slope s, bool lo) {
+      if (!occ.allow_squeeze() && occ.is_pinch(X, Y)) return;
+      if constexpr (chains) {
+        const Slope bound = lo ? k.lo : k.hi;
+        const bool on_bound = slope_equal(s, bound);
+        if (on_bound && (lo ? k.lo_seen : k.hi_seen)) return;
+        if (corner(X, Y) && on_bound) (lo ? k.lo_seen : k.hi_seen) = true;
+      } else {
+        corner(X, Y);
+      }
     };
     if (h0 > 0)
-      for (int X : {it->begin, it->end})
-        if (cone_contains(c, {X - r.x, h0})) report(X, Ylo);
+      for (int X : {it->begin, it->end}) {
+        const Slope s{X - r.x, h0};
+        if (cone_contains(c, s)) report(X, Ylo, s, X == it->begin);
+      }
     if (!(slope_less(k.lo, k.hi) || (slope_equal(k.lo, k.hi) && !k.lo_open && !k.hi_open))) continue;
+    for (int X : {it->begin, it->end}) {
+      const Slope s{X - r.x, h1};
+      if (cone_contains(k, s)) report(X, Yhi, s, X == it->begin);
+    }
     out.push_back(k);
-    for (int X : {it->begin, it->end})
-      if (cone_contains(k, {X - r.x, h1})) report(X, Yhi);
   }
   if (occ.allow_squeeze() || out.size() == first) return;
   // Without the squeeze a pinch point is an obstacle: cut its ray out.
@@ -95,9 +112,11 @@ void cross_strip(const Occupancy& occ, Pt r, int dir, int j, const Cone& c, Corn
       Cone left = k;
       left.hi = s;
       left.hi_open = true;
+      left.hi_seen = false;
       if (slope_less(left.lo, left.hi)) out.push_back(left);
       k.lo = s;
       k.lo_open = true;
+      k.lo_seen = false;
     }
     if (slope_less(k.lo, k.hi) || (slope_equal(k.lo, k.hi) && !k.lo_open && !k.hi_open)) out.push_back(k);
   }

@@ -299,10 +299,15 @@ class FastPlanner final : public PlannerImpl {
     const Pt pu = pos(u);
     const int W = occ_.width(), H = occ_.height();
     l.box = {static_cast<int>(pu.x) - 1, static_cast<int>(pu.y) - 1, static_cast<int>(pu.x) + 1, static_cast<int>(pu.y) + 1};
+    // Only the first node along each ray becomes an edge: one behind it is
+    // reached as short through it (straight on is in every node's wedge), so
+    // the scan and the line walks go no further along that ray.
     auto corner = [&](int X, int Y) {
       const auto v = static_cast<std::uint32_t>(lattice(X, Y));
       const double dx = X - pu.x, dy = Y - pu.y;
-      if (is_node(v) && v != u && tangent(u, dx, dy) && tangent(v, dx, dy)) l.edges.push_back({diamond(dx, dy), v});
+      if (!(is_node(v) && v != u && tangent(u, dx, dy) && tangent(v, dx, dy))) return false;
+      l.edges.push_back({diamond(dx, dy), v});
+      return true;
     };
     std::vector<detail::Cone>& cones = q_->kids;
     thread_local std::vector<detail::Cone> next;

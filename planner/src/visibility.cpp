@@ -11,7 +11,8 @@ Occupancy::Occupancy(const Grid& grid, bool allow_squeeze)
   run_cap_ = static_cast<std::size_t>(w_) / 2 + 2;
   runs_.resize(run_cap_ * static_cast<std::size_t>(h_));
   run_count_.assign(static_cast<std::size_t>(h_), 0);
-  ends_upto_.resize(static_cast<std::size_t>(w_ + 1) * static_cast<std::size_t>(h_));
+  if (static_cast<std::size_t>(w_ + 1) * static_cast<std::size_t>(h_) <= kRunTableMax)
+    ends_upto_.resize(static_cast<std::size_t>(w_ + 1) * static_cast<std::size_t>(h_));
   if (!squeeze_) {
     pinch_cap_ = static_cast<std::size_t>(w_) + 2;
     pinches_.resize(pinch_cap_ * (static_cast<std::size_t>(h_) + 1));
@@ -40,15 +41,24 @@ void Occupancy::rebuild_row(int row) {
   // run is complete; the spare slot at the end of the row takes the last writes.
   const std::uint8_t* c = &cells_[static_cast<std::size_t>(row + 1) * stride_ + 1];  // c[-1], c[w_] are border
   Run* runs = runs_.data() + static_cast<std::size_t>(row) * run_cap_;
-  std::uint32_t* upto = &ends_upto_[static_cast<std::size_t>(row) * static_cast<std::size_t>(w_ + 1)];
   std::size_t begins = 0, ends = 0;
-  upto[0] = 0;
-  for (int x = 0; x < w_; ++x) {
-    runs[begins].begin = x;
-    begins += static_cast<std::size_t>(c[x - 1] & (c[x] ^ 1));
-    runs[ends].end = x + 1;
-    ends += static_cast<std::size_t>((c[x] ^ 1) & c[x + 1]);
-    upto[x + 1] = static_cast<std::uint32_t>(ends);
+  if (ends_upto_.empty()) {
+    for (int x = 0; x < w_; ++x) {
+      runs[begins].begin = x;
+      begins += static_cast<std::size_t>(c[x - 1] & (c[x] ^ 1));
+      runs[ends].end = x + 1;
+      ends += static_cast<std::size_t>((c[x] ^ 1) & c[x + 1]);
+    }
+  } else {
+    std::uint32_t* upto = &ends_upto_[static_cast<std::size_t>(row) * static_cast<std::size_t>(w_ + 1)];
+    upto[0] = 0;
+    for (int x = 0; x < w_; ++x) {
+      runs[begins].begin = x;
+      begins += static_cast<std::size_t>(c[x - 1] & (c[x] ^ 1));
+      runs[ends].end = x + 1;
+      ends += static_cast<std::size_t>((c[x] ^ 1) & c[x + 1]);
+      upto[x + 1] = static_cast<std::uint32_t>(ends);
+    }
   }
   run_count_[static_cast<std::size_t>(row)] = static_cast<std::uint32_t>(ends);
 }

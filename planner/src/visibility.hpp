@@ -64,6 +64,10 @@ class Occupancy {
   }
   /// Index in runs(row) of the first run whose end is >= x (runs(row).size() if none).
   std::size_t first_run_ending_from(int row, double x) const {
+    if (ends_upto_.empty()) {
+      const auto r = runs(row);
+      return static_cast<std::size_t>(std::lower_bound(r.begin(), r.end(), x, [](const Run& run, double v) { return run.end < v; }) - r.begin());
+    }
     const double k = std::clamp(std::ceil(x) - 1, 0.0, static_cast<double>(w_));
     return ends_upto_[static_cast<std::size_t>(row) * static_cast<std::size_t>(w_ + 1) + static_cast<std::size_t>(k)];
   }
@@ -91,7 +95,12 @@ class Occupancy {
   std::size_t run_cap_ = 0, pinch_cap_ = 0;
   std::vector<Run> runs_;
   std::vector<std::uint32_t> run_count_;
-  std::vector<std::uint32_t> ends_upto_;  // per row and lattice x: how many runs end at or before x
+  // Per row and lattice x: how many runs end at or before x. Kept only for
+  // maps whose table fits a core's cache (kRunTableMax entries): there a
+  // look-up beats a binary search, on a larger map its cache miss per row
+  // crossing costs more (warm-up twice as slow on 1000 x 1000).
+  static constexpr std::size_t kRunTableMax = 64 * 1024;
+  std::vector<std::uint32_t> ends_upto_;
   std::vector<int> pinches_;
   std::vector<std::uint32_t> pinch_count_;
 };

@@ -8,9 +8,7 @@ namespace autodrone::planner::detail {
 Occupancy::Occupancy(const Grid& grid, bool allow_squeeze)
     : w_(grid.width()), h_(grid.height()), stride_(static_cast<std::size_t>(grid.width()) + 2), squeeze_(allow_squeeze) {
   cells_.assign(stride_ * (static_cast<std::size_t>(h_) + 2), 1);
-  run_cap_ = static_cast<std::size_t>(w_) / 2 + 2;
-  runs_.resize(run_cap_ * static_cast<std::size_t>(h_));
-  run_count_.assign(static_cast<std::size_t>(h_), 0);
+  row_begin_.assign(static_cast<std::size_t>(h_) + 1, 0);
   if (static_cast<std::size_t>(w_ + 1) * static_cast<std::size_t>(h_) <= kRunTableMax)
     ends_upto_.resize(static_cast<std::size_t>(w_ + 1) * static_cast<std::size_t>(h_));
   if (!squeeze_) {
@@ -30,17 +28,38 @@ void Occupancy::refresh(const Grid& grid, int y0, int y1) {
     std::uint8_t* dst = &cells_[static_cast<std::size_t>(y + 1) * stride_ + 1];
     for (std::size_t x = 0; x < src.size(); ++x) dst[x] = src[x] != 0;
   }
-  for (int y = y0; y <= y1; ++y) rebuild_row(y);
+  // The rows' new runs replace their old ones in the flat array; the rows
+  // after them shift if the count changed.
+  thread_local std::vector<Run> fresh;
+  fresh.clear();
+  std::vector<std::uint32_t> counts(static_cast<std::size_t>(y1 - y0 + 1));
+  for (int y = y0; y <= y1; ++y) {
+    const std::size_t at = fresh.size();
+    fresh.resize(at + static_cast<std::size_t>(w_) / 2 + 2);  // the most a row holds, and a spare slot
+    counts[static_cast<std::size_t>(y - y0)] = scan_row(y, fresh.data() + at);
+    fresh.resize(at + counts[static_cast<std::size_t>(y - y0)]);
+  }
+  const auto first = runs_.begin() + row_begin_[static_cast<std::size_t>(y0)];
+  const auto last = runs_.begin() + row_begin_[static_cast<std::size_t>(y1) + 1];
+  if (static_cast<std::size_t>(last - first) == fresh.size()) {
+    std::copy(fresh.begin(), fresh.end(), first);
+  } else {
+    const std::ptrdiff_t grow = static_cast<std::ptrdiff_t>(fresh.size()) - (last - first);
+    runs_.insert(runs_.erase(first, last), fresh.begin(), fresh.end());
+    for (std::size_t y = static_cast<std::size_t>(y1) + 1; y <= static_cast<std::size_t>(h_); ++y)
+      row_begin_[y] = static_cast<std::uint32_t>(static_cast<std::ptrdiff_t>(row_begin_[y]) + grow);
+  }
+  for (int y = y0; y < y1; ++y)
+    row_begin_[static_cast<std::size_t>(y) + 1] = row_begin_[static_cast<std::size_t>(y)] + counts[static_cast<std::size_t>(y - y0)];
   for (int Y = y0; Y <= y1 + 1; ++Y) rebuild_line(Y);
 }
 
-void Occupancy::rebuild_row(int row) {
+std::uint32_t Occupancy::scan_row(int row, Run* runs) {
   // A run starts at a free cell after a blocked one and ends at a blocked cell
   // after a free one; the padded border makes both exist. Branch-free: a random
   // map makes every such branch a coin toss. Each slot is written until its
-  // run is complete; the spare slot at the end of the row takes the last writes.
+  // run is complete; the spare slot after the last run takes the last writes.
   const std::uint8_t* c = &cells_[static_cast<std::size_t>(row + 1) * stride_ + 1];  // c[-1], c[w_] are border
-  Run* runs = runs_.data() + static_cast<std::size_t>(row) * run_cap_;
   std::size_t begins = 0, ends = 0;
   if (ends_upto_.empty()) {
     for (int x = 0; x < w_; ++x) {
@@ -60,7 +79,7 @@ void Occupancy::rebuild_row(int row) {
       upto[x + 1] = static_cast<std::uint32_t>(ends);
     }
   }
-  run_count_[static_cast<std::size_t>(row)] = static_cast<std::uint32_t>(ends);
+  return static_cast<std::uint32_t>(ends);
 }
 
 void Occupancy::rebuild_line(int Y) {

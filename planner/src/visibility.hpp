@@ -73,7 +73,7 @@ class Occupancy {
   }
   std::span<const Run> runs(int row) const {
     const std::size_t y = static_cast<std::size_t>(row);
-    return {runs_.data() + y * run_cap_, run_count_[y]};
+    return {runs_.data() + row_begin_[y], row_begin_[y + 1] - row_begin_[y]};
   }
 
   /// True if point p lies in a closed free cell (and, without squeeze, is no pinch).
@@ -82,19 +82,21 @@ class Occupancy {
   void refresh(const Grid& grid, int y0, int y1);
 
  private:
-  void rebuild_row(int row);
+  /// Writes row's runs to `runs` (room for width / 2 + 2); returns how many.
+  std::uint32_t scan_row(int row, Run* runs);
   void rebuild_line(int Y);
   int w_ = 0, h_ = 0;
   std::size_t stride_ = 0;
   bool squeeze_ = true;
   std::vector<std::uint8_t> cells_;
   std::vector<std::uint8_t> masks_;  // quad_mask per lattice point
-  // Rows of runs and lines of pinches in fixed-size slots (the most a row can
-  // hold, plus one for the branch-free fill), so building and changing a map
-  // allocate nothing per row.
-  std::size_t run_cap_ = 0, pinch_cap_ = 0;
+  // Every row's runs in one array, row y from row_begin_[y]: building a map
+  // allocates nothing per row, and a map's runs take 8 bytes each. Lines of
+  // pinches sit in fixed-size slots (the most a line holds, plus one for the
+  // branch-free fill).
   std::vector<Run> runs_;
-  std::vector<std::uint32_t> run_count_;
+  std::vector<std::uint32_t> row_begin_;
+  std::size_t pinch_cap_ = 0;
   // Per row and lattice x: how many runs end at or before x. Kept only for
   // maps whose table fits a core's cache (kRunTableMax entries): there a
   // look-up beats a binary search, on a larger map its cache miss per row

@@ -17,6 +17,8 @@
 #include <algorithm>
 #include <bit>
 #include <cmath>
+#include <cstdlib>
+#include <new>
 #include <limits>
 
 namespace autodrone::planner {
@@ -79,9 +81,9 @@ class FastPlanner final : public PlannerImpl {
     d_ = d;
     Scratch& q = scratch();
     q_ = &q;
-    if (q.search.size() < n + 2) q.search.resize(n + 2);
+    if (q.search.size() < n + 2) q.search.grow(n + 2);
     if (++q.query == kMaxQuery) {  // stamps would wrap: forget them all
-      std::fill(q.search.begin(), q.search.end(), NodeSearch{});
+      q.search.clear();
       q.query = 1;
     }
     query_ = q.query;
@@ -543,7 +545,29 @@ class FastPlanner final : public PlannerImpl {
     std::uint32_t stamp = 0;  // 2 * query once g is set, + 1 once expanded
   };
   struct Scratch {
-    std::vector<NodeSearch> search;
+    // One entry per lattice point of the largest map planned on. Zeroed
+    // memory is a valid "never reached", so it comes from calloc: the system
+    // hands out large zeroed blocks lazily, and a search touches only the
+    // pages it reaches. (Value-initialising it touched all of it: 23 ms on
+    // the first query of a 1500 x 1000 planner.)
+    struct Entries {
+      NodeSearch* p = nullptr;
+      std::size_t n = 0;
+      Entries() = default;
+      Entries(const Entries&) = delete;
+      Entries& operator=(const Entries&) = delete;
+      ~Entries() { std::free(p); }
+      std::size_t size() const { return n; }
+      NodeSearch& operator[](std::size_t i) { return p[i]; }
+      void grow(std::size_t count) {  // contents are dropped: callers start a new query
+        std::free(p);
+        p = static_cast<NodeSearch*>(std::calloc(count, sizeof(NodeSearch)));
+        n = p ? count : 0;
+        if (!p) throw std::bad_alloc();
+      }
+      void clear() { std::fill(p, p + n, NodeSearch{}); }
+    };
+    Entries search;
     std::vector<ConeNode> cones;
     std::vector<detail::Cone> kids;
     detail::RadixHeap heap;

@@ -19,6 +19,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <new>
+#include <string>
 #include <limits>
 
 namespace autodrone::planner {
@@ -32,6 +33,10 @@ class FastPlanner final : public PlannerImpl {
   // is the occupancy's own corner masks and building one allocates two arrays.
   FastPlanner(const Grid& grid, bool allow_squeeze) : occ_(grid, allow_squeeze) {
     const std::size_t points = static_cast<std::size_t>(occ_.width() + 1) * static_cast<std::size_t>(occ_.height() + 1);
+    // Search ids share 32 bits with the cone flag, and row_of needs v < 2^31.
+    if (points + 2 >= kConeBit)
+      throw MapError("map of " + std::to_string(occ_.width()) + " x " + std::to_string(occ_.height()) +
+                     " cells is too large for the fast method (at most 2^31 cell corners)");
     looked_.assign(points, 0);
     list_of_.assign(points, kNoList);
     live_nodes_ = count_nodes(0, 0, occ_.width(), occ_.height());

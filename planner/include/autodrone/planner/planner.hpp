@@ -73,7 +73,8 @@ struct CellChange {
 class Planner {
  public:
   /// Builds the planner's map data for `grid` (copied; inflated by the clearance).
-  /// Throws MapError if def.clearance_m is negative or not finite.
+  /// Throws MapError if def.clearance_m is negative or not finite, or if the
+  /// fast method is asked for a map of 2^31 cell corners or more.
   Planner(const Grid& grid, PlannerDef def = {});
   ~Planner();
   Planner(Planner&&) noexcept;

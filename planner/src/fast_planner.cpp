@@ -55,6 +55,8 @@ class FastPlanner final : public PlannerImpl {
       looked_[id] = 1;
       if (list_of_[id] == kNoList) build_edges(id);
     }
+    for (std::uint32_t id = 0; id < looked_.size(); ++id)
+      if (list_of_[id] != kNoList) flag_dead_ends(id);
     return detail::elapsed_us(t0);
   }
 
@@ -191,6 +193,11 @@ class FastPlanner final : public PlannerImpl {
   void drop_edges(std::uint32_t id) {
     if (list_of_[id] == kNoList) return;
     EdgeList& l = lists_[list_of_[id]];
+    // Corners with an edge to this one may have flagged it a dead end by what
+    // this list held: they look again (flag_dead_ends flags only edges whose
+    // reverse is here).
+    for (const Edge& e : l.edges)
+      if (const std::uint32_t v = e.to & ~kDeadEnd; list_of_[v] != kNoList) lists_[list_of_[v]].flagged = false;
     edge_count_ -= l.edges.size();
     l.edges.clear();
     l.edges.shrink_to_fit();
@@ -225,12 +232,17 @@ class FastPlanner final : public PlannerImpl {
     if (!all) taut_wedge(u, pos_or_s(search_(u).parent), pu, from, to);
     if (!all && looked_[u]) {
       if (list_of_[u] == kNoList) build_edges(u);
+      if (!lists_[list_of_[u]].flagged) flag_dead_ends(u);
       const Pt pp = pos_or_s(search_(u).parent);
       const double gu = search_(u).g;
       if (!closed(search_(D_)) && taut(u, pp, pu, d_) && segment_free(occ_, pu, d_)) relax(D_, gu + detail::dist(pu, d_), u, d_);
-      for_each_edge_in_wedge(u, from, to, [&](std::uint32_t v, bool on_edge) {
+      for_each_edge_in_wedge(u, from, to, [&](std::uint32_t v, bool on_edge, bool dead_end) {
         const Pt pv = pos(v);
-        if (!closed(search_(v)) && (!on_edge || taut(u, pp, pu, pv))) relax(v, gu + detail::dist(pu, pv), u, pv);
+        if (closed(search_(v)) || (on_edge && !taut(u, pp, pu, pv))) return;
+        // Past a dead end only D can follow: unless D lies in the way on,
+        // the corner is no step of this query's path.
+        if (dead_end && !taut(v, pu, pv, d_)) return;
+        relax(v, gu + detail::dist(pu, pv), u, pv);
       });
       return;
     }
@@ -303,6 +315,7 @@ class FastPlanner final : public PlannerImpl {
     list_of_[u] = slot;
     EdgeList& l = lists_[slot];
     l.owner = u;
+    l.flagged = false;
     const Pt pu = pos(u);
     const int W = occ_.width(), H = occ_.height();
     l.box = {static_cast<int>(pu.x) - 1, static_cast<int>(pu.y) - 1, static_cast<int>(pu.x) + 1, static_cast<int>(pu.y) + 1};
@@ -367,13 +380,46 @@ class FastPlanner final : public PlannerImpl {
       return std::upper_bound(e.begin(), e.end(), a, [](float v, const Edge& x) { return v < x.key; });
     };
     auto run = [&](auto b, auto end) {
-      for (; b != end; ++b) f(b->to, near(b->key, k_from) || near(b->key, k_to));
+      for (; b != end; ++b) f(b->to & ~kDeadEnd, near(b->key, k_from) || near(b->key, k_to), (b->to & kDeadEnd) != 0);
     };
     if (lo <= hi && lo >= 0 && hi < 4) {
       run(first_at_least(lo), first_above(hi));
     } else {  // the wedge wraps through +x
       run(first_at_least(lo < 0 ? lo + 4 : lo), e.end());
       run(e.begin(), first_above(hi >= 4 ? hi - 4 : hi));
+    }
+  }
+
+  // Marks u's edges u -> v after which a taut path cannot go on to another
+  // corner: v's wedge for that arrival holds none of v's edges. A search
+  // then takes such an edge only when D lies in that wedge. (On a cave or
+  // city map about half the corners a search expands are such dead ends.)
+  // An edge is marked only when v's list holds the reverse edge, so dropping
+  // v's list reaches u (drop_edges); until every neighbour has a list,
+  // nothing is marked.
+  void flag_dead_ends(std::uint32_t u) {
+    EdgeList& l = lists_[list_of_[u]];
+    l.flagged = true;
+    for (Edge& e : l.edges) e.to &= ~kDeadEnd;
+    for (const Edge& e : l.edges)
+      if (list_of_[e.to] == kNoList) {
+        l.flagged = false;
+        return;
+      }
+    const Pt pu = pos(u);
+    for (Edge& e : l.edges) {
+      const std::uint32_t v = e.to;
+      const Pt pv = pos(v);
+      Pt from, to;
+      taut_wedge(v, pu, pv, from, to);
+      bool onward = false;
+      for_each_edge_in_wedge(v, from, to, [&](std::uint32_t w, bool on_edge, bool) {
+        if (!on_edge || taut(v, pu, pv, pos(w))) onward = true;
+      });
+      if (onward) continue;
+      const auto& back = lists_[list_of_[v]].edges;
+      const bool reverse = std::any_of(back.begin(), back.end(), [&](const Edge& b) { return (b.to & ~kDeadEnd) == u; });
+      if (reverse) e.to |= kDeadEnd;
     }
   }
 
@@ -524,7 +570,7 @@ class FastPlanner final : public PlannerImpl {
   // Cached tangent edges of corners expanded more than once.
   struct Edge {
     float key;  // direction from the node as a pseudo-angle (see diamond)
-    std::uint32_t to;
+    std::uint32_t to;  // the node, and kDeadEnd
   };
   struct Box {
     int x0 = 0, y0 = 0, x1 = 0, y1 = 0;
@@ -532,8 +578,11 @@ class FastPlanner final : public PlannerImpl {
   struct EdgeList {
     std::uint32_t owner = 0;  // node whose edges these are, kNoList once freed
     std::vector<Edge> edges;
-    Box box;  // cells the scan looked at
+    Box box;               // cells the scan looked at
+    bool flagged = false;  // the kDeadEnd bits are up to date (flag_dead_ends)
   };
+  // Top bit of Edge::to (node ids stay below 2^31): the edge leads to a dead end.
+  static constexpr std::uint32_t kDeadEnd = 0x80000000u;
   static constexpr std::uint32_t kNoList = 0xffffffffu;
   std::vector<std::uint8_t> looked_;     // expanded at least once (any query)
   std::vector<std::uint32_t> list_of_;   // index into lists_, or kNoList

@@ -124,31 +124,49 @@ bool segment_free(const Occupancy& occ, Pt a, Pt b) {
     }
     return true;
   }
-  // Walk the cells the open segment passes through, in order, stopping at the
-  // first blocked one. Crossing parameters of the next vertical and horizontal
-  // grid lines advance in step; each open piece between two of them lies inside
-  // one cell, found from the piece's midpoint.
-  const int sx = dx > 0 ? 1 : -1, sy = dy > 0 ? 1 : -1;
-  double nx = dx > 0 ? std::floor(a.x) + 1 : std::ceil(a.x) - 1;  // next vertical line
-  double ny = dy > 0 ? std::floor(a.y) + 1 : std::ceil(a.y) - 1;  // next horizontal line
-  double t = 0;
-  for (;;) {
-    const double tx = dx != 0 ? (nx - a.x) / dx : 2.0, ty = dy != 0 ? (ny - a.y) / dy : 2.0;
-    const double tn = std::min({tx, ty, 1.0});
-    if (tn > t) {
-      const double tm = 0.5 * (t + tn);
-      if (occ.blocked(static_cast<int>(std::floor(a.x + tm * dx)), static_cast<int>(std::floor(a.y + tm * dy)))) return false;
-    }
-    if (tn >= 1.0) return true;
-    if (!squeeze && tx == ty) {
-      // Through a lattice point (equal rationals divide to equal doubles): the pinch rule.
-      const double Y = std::round(a.y + tx * dy);
-      if ((nx - a.x) * dy - (Y - a.y) * dx == 0 && occ.is_pinch(static_cast<int>(nx), static_cast<int>(Y))) return false;
-    }
-    if (tx <= ty) nx += sx;
-    if (ty <= tx) ny += sy;
-    t = tn;
+  if (dy == 0) {  // inside one cell row
+    const auto runs = occ.runs(static_cast<int>(std::floor(a.y)));
+    const double lo = std::min(a.x, b.x), hi = std::max(a.x, b.x);
+    const std::size_t i = occ.first_run_ending_from(static_cast<int>(std::floor(a.y)), lo);
+    return i < runs.size() && runs[i].begin <= lo && hi <= runs[i].end;
   }
+  // Row by row, from a towards b (a search asks from the corner it expands
+  // to a far target, and a wall near the corner ends the walk soonest): the
+  // open piece in a row's strip meets the row's cells whose interiors its
+  // x-range overlaps. Those are checked one by one when few (a steep
+  // segment), else as one free run (a shallow one checks many cells at once).
+  // The range is shrunk by kTouch so that a piece ending exactly on a cell
+  // corner (every tangent through an obstacle corner does) does not count the
+  // cell beyond: for corner and cell-centre endpoints on any map below 2^16
+  // cells a side, a true overlap is at least 1 / 2^18 wide.
+  constexpr double kTouch = 1e-9;
+  const double k = dx / dy;
+  const int step = dy > 0 ? 1 : -1;
+  const int ja = dy > 0 ? static_cast<int>(std::floor(a.y)) : static_cast<int>(std::ceil(a.y)) - 1;
+  const int jb = dy > 0 ? static_cast<int>(std::ceil(b.y)) - 1 : static_cast<int>(std::floor(b.y));
+  for (int j = ja;; j += step) {
+    // The piece's ends: where it enters the strip (or a) and leaves it (or b).
+    const double ye = dy > 0 ? std::max(double(j), a.y) : std::min(j + 1.0, a.y);
+    const double yl = dy > 0 ? std::min(j + 1.0, b.y) : std::max(double(j), b.y);
+    const double xe = a.x + k * (ye - a.y), xl = a.x + k * (yl - a.y);
+    const double lo = std::min(xe, xl) + kTouch, hi = std::max(xe, xl) - kTouch;
+    const int c0 = static_cast<int>(std::floor(lo)), c1 = static_cast<int>(std::ceil(hi)) - 1;
+    if (c1 - c0 < 4) {
+      for (int c = c0; c <= std::max(c0, c1); ++c)
+        if (occ.blocked(c, j)) return false;
+    } else {
+      const auto runs = occ.runs(j);
+      const std::size_t i = occ.first_run_ending_from(j, lo);
+      if (i == runs.size() || runs[i].begin > lo || runs[i].end < hi) return false;
+    }
+    if (j == jb) break;
+    // Through a lattice point on the line to the next row: the pinch rule.
+    if (!squeeze) {
+      const double X = std::round(xl);
+      if ((X - a.x) * dy == dx * (yl - a.y) && occ.is_pinch(static_cast<int>(X), static_cast<int>(yl))) return false;
+    }
+  }
+  return true;
 }
 
 }  // namespace autodrone::planner::detail

@@ -57,6 +57,7 @@ class FastPlanner final : public PlannerImpl {
     }
     for (std::uint32_t id = 0; id < looked_.size(); ++id)
       if (list_of_[id] != kNoList) flag_dead_ends(id);
+    compute_reach();
     return detail::elapsed_us(t0);
   }
 
@@ -66,6 +67,7 @@ class FastPlanner final : public PlannerImpl {
     live_nodes_ -= count_nodes(X0, Y0, X1, Y1);
     occ_.refresh(grid, y0, y1);
     live_nodes_ += count_nodes(X0, Y0, X1, Y1);
+    reach_valid_ = false;  // a reach depends on edges anywhere down its tree: until the next warm_up
     // Lattice points around the changed cells may change class: they start
     // afresh. (Their own scans looked at the change and go below.)
     for (int Y = Y0; Y <= Y1; ++Y)
@@ -236,9 +238,14 @@ class FastPlanner final : public PlannerImpl {
       const Pt pp = pos_or_s(search_(u).parent);
       const double gu = search_(u).g;
       if (!closed(search_(D_)) && taut(u, pp, pu, d_) && segment_free(occ_, pu, d_)) relax(D_, gu + detail::dist(pu, d_), u, d_);
-      for_each_edge_in_wedge(u, from, to, [&](std::uint32_t v, bool on_edge, bool dead_end) {
+      const EdgeList& lu = lists_[list_of_[u]];
+      const bool reach = reach_valid_;
+      for_each_edge_in_wedge(u, from, to, [&](std::uint32_t v, bool on_edge, bool dead_end, std::size_t i) {
         const Pt pv = pos(v);
         if (closed(search_(v)) || (on_edge && !taut(u, pp, pu, pv))) return;
+        // Every taut way on from this edge ends in a dead end within its
+        // reach: unless D lies there, no path of this query takes it.
+        if (reach && !lu.reach[i].holds(d_)) return;
         // Past a dead end only D can follow: unless D lies in the way on,
         // the corner is no step of this query's path.
         if (dead_end && !taut(v, pu, pv, d_)) return;
@@ -316,6 +323,7 @@ class FastPlanner final : public PlannerImpl {
     EdgeList& l = lists_[slot];
     l.owner = u;
     l.flagged = false;
+    reach_valid_ = false;  // the new list has no reach yet
     const Pt pu = pos(u);
     const int W = occ_.width(), H = occ_.height();
     l.box = {static_cast<int>(pu.x) - 1, static_cast<int>(pu.y) - 1, static_cast<int>(pu.x) + 1, static_cast<int>(pu.y) + 1};
@@ -331,6 +339,17 @@ class FastPlanner final : public PlannerImpl {
     };
     std::vector<detail::Cone>& cones = q_->kids;
     thread_local std::vector<detail::Cone> next;
+    // What u sees in each closed quadrant, as a box (quadrant q as the kQ bits
+    // number the cells): the start of the reaches (compute_reach).
+    const int UX = static_cast<int>(pu.x), UY = static_cast<int>(pu.y);
+    for (Reach& b : l.sees) b = {static_cast<std::int16_t>(UX), static_cast<std::int16_t>(UY), static_cast<std::int16_t>(UX), static_cast<std::int16_t>(UY)};
+    auto see = [&](int q, double x0, double y0, double x1, double y1) {
+      Reach& b = l.sees[q];
+      b.x0 = std::min(b.x0, static_cast<std::int16_t>(std::floor(x0)));
+      b.y0 = std::min(b.y0, static_cast<std::int16_t>(std::floor(y0)));
+      b.x1 = std::max(b.x1, static_cast<std::int16_t>(std::ceil(x1)));
+      b.y1 = std::max(b.y1, static_cast<std::int16_t>(std::ceil(y1)));
+    };
     for (int dir : {+1, -1}) {
       cones.assign(1, detail::Cone{});
       for (int j = detail::first_strip(pu, dir); !cones.empty() && j >= 0 && j < H; j += dir) {
@@ -348,9 +367,26 @@ class FastPlanner final : public PlannerImpl {
         l.box.y1 = std::max(l.box.y1, j + 1);
         next.clear();
         for (const detail::Cone& c : cones) detail::cross_strip(occ_, pu, dir, j, c, corner, next);
+        // The children hold every ray that runs free through this strip.
+        for (const detail::Cone& k : next) {
+          const double lo = k.lo.n / k.lo.d, hi = k.hi.n / k.hi.d;
+          const double xmin = pu.x + std::min(lo * h0, lo * h1), xmax = pu.x + std::max(hi * h0, hi * h1);
+          const int right = dir > 0 ? 0 : 3, left = dir > 0 ? 1 : 2;
+          if (xmax >= pu.x) see(right, std::max(xmin, pu.x), j, xmax, j + 1);
+          if (xmin <= pu.x) see(left, xmin, j, std::min(xmax, pu.x), j + 1);
+        }
         std::swap(cones, next);
       }
       detail::walk_line(occ_, pu, dir, corner);
+      // Along u's own lattice line, as far as one can fly (the walk above
+      // stops at the first node).
+      int end = UX;
+      for (int c = dir > 0 ? UX : UX - 1; c >= 0 && c < W && !(occ_.blocked(c, UY - 1) && occ_.blocked(c, UY)); c += dir) {
+        end = dir > 0 ? c + 1 : c;
+        if (!occ_.allow_squeeze() && occ_.is_pinch(end, UY)) break;
+      }
+      for (int q : {0, 1, 2, 3})
+        if ((q == 0 || q == 3) == (dir > 0)) see(q, std::min(UX, end), UY, std::max(UX, end), UY);
     }
     // A line walk may run the width of the map next to the node's rows.
     l.box.x0 = -1;
@@ -380,7 +416,8 @@ class FastPlanner final : public PlannerImpl {
       return std::upper_bound(e.begin(), e.end(), a, [](float v, const Edge& x) { return v < x.key; });
     };
     auto run = [&](auto b, auto end) {
-      for (; b != end; ++b) f(b->to & ~kDeadEnd, near(b->key, k_from) || near(b->key, k_to), (b->to & kDeadEnd) != 0);
+      for (; b != end; ++b)
+        f(b->to & ~kDeadEnd, near(b->key, k_from) || near(b->key, k_to), (b->to & kDeadEnd) != 0, static_cast<std::size_t>(b - e.begin()));
     };
     if (lo <= hi && lo >= 0 && hi < 4) {
       run(first_at_least(lo), first_above(hi));
@@ -413,7 +450,7 @@ class FastPlanner final : public PlannerImpl {
       Pt from, to;
       taut_wedge(v, pu, pv, from, to);
       bool onward = false;
-      for_each_edge_in_wedge(v, from, to, [&](std::uint32_t w, bool on_edge, bool) {
+      for_each_edge_in_wedge(v, from, to, [&](std::uint32_t w, bool on_edge, bool, std::size_t) {
         if (!on_edge || taut(v, pu, pv, pos(w))) onward = true;
       });
       if (onward) continue;
@@ -421,6 +458,104 @@ class FastPlanner final : public PlannerImpl {
       const bool reverse = std::any_of(back.begin(), back.end(), [&](const Edge& b) { return (b.to & ~kDeadEnd) == u; });
       if (reverse) e.to |= kDeadEnd;
     }
+  }
+
+  // Whether a path arriving at corner v from r could go on to D, by the
+  // reaches of v's edges (true when they are not known).
+  bool leads_to_d(std::uint32_t v, Pt r, Pt pv) const {
+    if (!reach_valid_ || list_of_[v] == kNoList) return true;
+    Pt from, to;
+    taut_wedge(v, r, pv, from, to);
+    const EdgeList& l = lists_[list_of_[v]];
+    const unsigned quads = wedge_quadrants(from, to);
+    for (int q = 0; q < 4; ++q)
+      if ((quads >> q & 1u) && l.sees[static_cast<std::size_t>(q)].holds(d_)) return true;
+    bool onward = false;
+    for_each_edge_in_wedge(v, from, to, [&](std::uint32_t w, bool on_edge, bool, std::size_t j) {
+      if (!onward && l.reach[j].holds(d_) && (!on_edge || taut(v, r, pv, pos(w)))) onward = true;
+    });
+    return onward;
+  }
+
+  // The closed quadrants (kQ numbering) the closed wedge from -> to meets, as bits.
+  static unsigned wedge_quadrants(Pt from, Pt to) {
+    constexpr float slack = 1e-5f;
+    float a = diamond(from.x, from.y) - slack, b = diamond(to.x, to.y) + slack;
+    if (b < a) b += 4;  // wraps through +x
+    unsigned bits = 0;
+    for (int q = -4; q < 8; ++q)
+      if (static_cast<float>(q) <= b && a <= static_cast<float>(q + 1)) bits |= 1u << ((q + 4) % 4);
+    return bits;
+  }
+
+  // For every cached edge u -> v whose taut ways on all end in dead ends
+  // (a finite tree of edges: corners in a pocket or behind a wall's far
+  // side), the box that holds every point any corner of the tree sees in the
+  // way it is entered. A path can end at D through the edge only if D lies in
+  // that box. Found from the dead ends back: an edge is done once all its
+  // continuations are; edges on cycles (the map's through routes) stay
+  // unbounded. Lattice coordinates are kept in 16 bits: larger maps go
+  // without.
+  void compute_reach() {
+    reach_valid_ = false;
+    if (occ_.width() >= 32767 || occ_.height() >= 32767) return;
+    const std::size_t L = lists_.size();
+    std::vector<std::uint32_t> base(L + 1, 0);
+    for (std::size_t slot = 0; slot < L; ++slot)
+      base[slot + 1] = base[slot] + (lists_[slot].owner == kNoList ? 0 : static_cast<std::uint32_t>(lists_[slot].edges.size()));
+    std::vector<std::uint32_t> pending(base[L]);
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> ready;  // (slot, edge index)
+    // The continuations of u -> v exactly as a search takes them.
+    auto continuations = [&](std::uint32_t u, std::uint32_t v, auto&& f) {
+      const Pt pu = pos(u), pv = pos(v);
+      Pt from, to;
+      taut_wedge(v, pu, pv, from, to);
+      for_each_edge_in_wedge(v, from, to, [&](std::uint32_t w, bool on_edge, bool, std::size_t j) {
+        if (!on_edge || taut(v, pu, pv, pos(w))) f(j);
+      });
+      return wedge_quadrants(from, to);
+    };
+    for (std::uint32_t slot = 0; slot < L; ++slot) {
+      EdgeList& l = lists_[slot];
+      if (l.owner == kNoList) continue;
+      l.reach.assign(l.edges.size(), Reach{});
+      for (std::uint32_t i = 0; i < l.edges.size(); ++i) {
+        std::uint32_t n = 0;
+        continuations(l.owner, l.edges[i].to & ~kDeadEnd, [&](std::size_t) { ++n; });
+        pending[base[slot] + i] = n;
+        if (n == 0) ready.emplace_back(slot, i);
+      }
+    }
+    while (!ready.empty()) {
+      const auto [slot, i] = ready.back();
+      ready.pop_back();
+      const std::uint32_t u = lists_[slot].owner, v = lists_[slot].edges[i].to & ~kDeadEnd;
+      const EdgeList& lv = lists_[list_of_[v]];
+      Reach r{static_cast<std::int16_t>(0x7fff), static_cast<std::int16_t>(0x7fff), static_cast<std::int16_t>(-0x7fff), static_cast<std::int16_t>(-0x7fff)};
+      const unsigned quads = continuations(u, v, [&](std::size_t j) { r.add(lv.reach[j]); });
+      for (int q = 0; q < 4; ++q)
+        if (quads >> q & 1u) r.add(lv.sees[static_cast<std::size_t>(q)]);
+      lists_[slot].reach[i] = r;
+      // The edges t -> u that u -> v continues: t in the wedge a path from v
+      // leaves u by (the same bend reversed), then confirmed the way
+      // `continuations` counted it, so that no edge is done too soon.
+      const Pt pu = pos(u), pv = pos(v);
+      Pt from, to;
+      taut_wedge(u, pv, pu, from, to);
+      for_each_edge_in_wedge(u, from, to, [&](std::uint32_t t, bool, bool, std::size_t) {
+        if (list_of_[t] == kNoList || !taut(u, pos(t), pu, pv)) return;
+        const std::uint32_t ts = list_of_[t];
+        const auto& te = lists_[ts].edges;
+        const auto k = std::find_if(te.begin(), te.end(), [&](const Edge& e) { return (e.to & ~kDeadEnd) == u; });
+        if (k == te.end()) return;
+        bool counted = false;
+        continuations(t, u, [&](std::size_t j) { counted |= j == i; });
+        if (!counted) return;
+        const auto ti = static_cast<std::uint32_t>(k - te.begin());
+        if (--pending[base[ts] + ti] == 0) ready.emplace_back(ts, ti);
+      });
+    }
+    reach_valid_ = true;
   }
 
   // Lower bound on a path from root r through a cone's interval [xa, xb] on
@@ -459,7 +594,7 @@ class FastPlanner final : public PlannerImpl {
       const auto v = static_cast<std::uint32_t>(lattice(X, Y));
       const Pt pv{double(X), double(Y)};
       if (!(is_node(v) && tangent(v, X - r.x, Y - r.y) && (c.root == S_ || taut(c.root, pp, r, pv)))) return false;
-      relax(v, g + detail::dist(r, pv), c.root, pv);
+      if (leads_to_d(v, r, pv)) relax(v, g + detail::dist(r, pv), c.root, pv);
       return true;
     };
     while (true) {
@@ -575,11 +710,24 @@ class FastPlanner final : public PlannerImpl {
   struct Box {
     int x0 = 0, y0 = 0, x1 = 0, y1 = 0;
   };
+  // A box of lattice coordinates; x0 > x1 means everywhere.
+  struct Reach {
+    std::int16_t x0 = 1, y0 = 0, x1 = 0, y1 = 0;
+    bool holds(Pt p) const { return x0 > x1 || (p.x >= x0 && p.x <= x1 && p.y >= y0 && p.y <= y1); }
+    void add(const Reach& o) {
+      x0 = std::min(x0, o.x0);
+      y0 = std::min(y0, o.y0);
+      x1 = std::max(x1, o.x1);
+      y1 = std::max(y1, o.y1);
+    }
+  };
   struct EdgeList {
     std::uint32_t owner = 0;  // node whose edges these are, kNoList once freed
     std::vector<Edge> edges;
     Box box;               // cells the scan looked at
     bool flagged = false;  // the kDeadEnd bits are up to date (flag_dead_ends)
+    std::array<Reach, 4> sees;  // what the owner sees in each closed quadrant
+    std::vector<Reach> reach;   // per edge, while reach_valid_ (compute_reach)
   };
   // Top bit of Edge::to (node ids stay below 2^31): the edge leads to a dead end.
   static constexpr std::uint32_t kDeadEnd = 0x80000000u;
@@ -589,6 +737,7 @@ class FastPlanner final : public PlannerImpl {
   std::vector<EdgeList> lists_;
   std::vector<std::uint32_t> free_lists_;
   std::size_t edge_count_ = 0;
+  bool reach_valid_ = false;  // every list's reach is up to date
   // Per-query scratch: one per thread, shared by every planner on it, sized
   // to the largest map seen and reused (Detour's way: a fresh planner
   // allocates nothing to search). Entries count for the query whose stamp

@@ -88,6 +88,7 @@ class FastPlanner final : public PlannerImpl {
     D_ = S_ + 1;
     s_ = s;
     d_ = d;
+    dprobe_ = Reach::probe(d);
     Scratch& q = scratch();
     q_ = &q;
     if (q.search.size() < n + 2) q.search.grow(n + 2);
@@ -237,15 +238,16 @@ class FastPlanner final : public PlannerImpl {
       if (!lists_[list_of_[u]].flagged) flag_dead_ends(u);
       const Pt pp = pos_or_s(search_(u).parent);
       const double gu = search_(u).g;
-      if (!closed(search_(D_)) && taut(u, pp, pu, d_) && segment_free(occ_, pu, d_)) relax(D_, gu + detail::dist(pu, d_), u, d_);
       const EdgeList& lu = lists_[list_of_[u]];
       const bool reach = reach_valid_;
+      if (!closed(search_(D_)) && taut(u, pp, pu, d_) && (!reach || sees_in_wedge(lu, from, to)) && segment_free(occ_, pu, d_))
+        relax(D_, gu + detail::dist(pu, d_), u, d_);
       for_each_edge_in_wedge(u, from, to, [&](std::uint32_t v, bool on_edge, bool dead_end, std::size_t i) {
-        const Pt pv = pos(v);
-        if (closed(search_(v)) || (on_edge && !taut(u, pp, pu, pv))) return;
         // Every taut way on from this edge ends in a dead end within its
         // reach: unless D lies there, no path of this query takes it.
-        if (reach && !lu.reach[i].holds(d_)) return;
+        if (reach && !lu.reach[i].holds(dprobe_)) return;
+        const Pt pv = pos(v);
+        if (closed(search_(v)) || (on_edge && !taut(u, pp, pu, pv))) return;
         // Past a dead end only D can follow: unless D lies in the way on,
         // the corner is no step of this query's path.
         if (dead_end && !taut(v, pu, pv, d_)) return;
@@ -467,14 +469,22 @@ class FastPlanner final : public PlannerImpl {
     Pt from, to;
     taut_wedge(v, r, pv, from, to);
     const EdgeList& l = lists_[list_of_[v]];
-    const unsigned quads = wedge_quadrants(from, to);
-    for (int q = 0; q < 4; ++q)
-      if ((quads >> q & 1u) && l.sees[static_cast<std::size_t>(q)].holds(d_)) return true;
+    if (sees_in_wedge(l, from, to)) return true;
     bool onward = false;
     for_each_edge_in_wedge(v, from, to, [&](std::uint32_t w, bool on_edge, bool, std::size_t j) {
-      if (!onward && l.reach[j].holds(d_) && (!on_edge || taut(v, r, pv, pos(w)))) onward = true;
+      if (!onward && l.reach[j].holds(dprobe_) && (!on_edge || taut(v, r, pv, pos(w)))) onward = true;
     });
     return onward;
+  }
+
+  // D may be in sight of l's owner within the wedge from -> to (by the boxes
+  // of what it sees).
+  template <class List>
+  bool sees_in_wedge(const List& l, Pt from, Pt to) const {
+    const unsigned quads = wedge_quadrants(from, to);
+    for (int q = 0; q < 4; ++q)
+      if ((quads >> q & 1u) && l.sees[static_cast<std::size_t>(q)].holds(dprobe_)) return true;
+    return false;
   }
 
   // The closed quadrants (kQ numbering) the closed wedge from -> to meets, as bits.
@@ -713,7 +723,15 @@ class FastPlanner final : public PlannerImpl {
   // A box of lattice coordinates; x0 > x1 means everywhere.
   struct Reach {
     std::int16_t x0 = 1, y0 = 0, x1 = 0, y1 = 0;
-    bool holds(Pt p) const { return x0 > x1 || (p.x >= x0 && p.x <= x1 && p.y >= y0 && p.y <= y1); }
+    // A point as the integers it lies between, so that a test compares
+    // integers only: p.x >= x0 iff ceil(p.x) >= x0, p.x <= x1 iff floor(p.x) <= x1.
+    struct Probe {
+      int xc = 0, xf = 0, yc = 0, yf = 0;
+    };
+    static Probe probe(Pt p) {
+      return {static_cast<int>(std::ceil(p.x)), static_cast<int>(std::floor(p.x)), static_cast<int>(std::ceil(p.y)), static_cast<int>(std::floor(p.y))};
+    }
+    bool holds(const Probe& p) const { return x0 > x1 || (p.xc >= x0 && p.xf <= x1 && p.yc >= y0 && p.yf <= y1); }
     void add(const Reach& o) {
       x0 = std::min(x0, o.x0);
       y0 = std::min(y0, o.y0);
@@ -789,6 +807,7 @@ class FastPlanner final : public PlannerImpl {
   std::size_t relaxed_ = 0;
   double bound_ = 0;  // this query's shortest way to D found so far (its tentative g), or infinity
   Pt s_, d_;
+  Reach::Probe dprobe_;  // d_ for Reach::holds
 };
 
 }  // namespace

@@ -50,13 +50,12 @@ class FastPlanner final : public PlannerImpl {
   double warm_up() override {
     const auto t0 = std::chrono::steady_clock::now();
     q_ = &scratch();
+    lists_.reserve(live_nodes_);  // one list per node: no slack from doubling
     for (std::uint32_t id = 0; id < looked_.size(); ++id) {
       if (!is_node(id)) continue;
       looked_[id] = 1;
       if (list_of_[id] == kNoList) build_edges(id);
     }
-    for (std::uint32_t id = 0; id < looked_.size(); ++id)
-      if (list_of_[id] != kNoList) flag_dead_ends(id);
     compute_reach();
     return detail::elapsed_us(t0);
   }
@@ -239,7 +238,7 @@ class FastPlanner final : public PlannerImpl {
       const Pt pp = pos_or_s(search_(u).parent);
       const double gu = search_(u).g;
       const EdgeList& lu = lists_[list_of_[u]];
-      const bool reach = reach_valid_;
+      const bool reach = reach_valid_ && !lu.reach.empty();
       if (!closed(search_(D_)) && taut(u, pp, pu, d_) && (!reach || sees_in_wedge(lu, from, to)) && segment_free(occ_, pu, d_))
         relax(D_, gu + detail::dist(pu, d_), u, d_);
       for_each_edge_in_wedge(u, from, to, [&](std::uint32_t v, bool on_edge, bool dead_end, std::size_t i) {
@@ -329,6 +328,10 @@ class FastPlanner final : public PlannerImpl {
     const Pt pu = pos(u);
     const int W = occ_.width(), H = occ_.height();
     l.box = {static_cast<int>(pu.x) - 1, static_cast<int>(pu.y) - 1, static_cast<int>(pu.x) + 1, static_cast<int>(pu.y) + 1};
+    // Found into scratch, then copied at their exact size (a growing vector
+    // would leave half its room unused on many lists).
+    thread_local std::vector<Edge> found;
+    found.clear();
     // Only the first node along each ray becomes an edge: one behind it is
     // reached as short through it (straight on is in every node's wedge), so
     // the scan and the line walks go no further along that ray.
@@ -336,7 +339,7 @@ class FastPlanner final : public PlannerImpl {
       const auto v = static_cast<std::uint32_t>(lattice(X, Y));
       const double dx = X - pu.x, dy = Y - pu.y;
       if (!(is_node(v) && v != u && tangent(u, dx, dy) && tangent(v, dx, dy))) return false;
-      l.edges.push_back({diamond(dx, dy), v});
+      found.push_back({diamond(dx, dy), v});
       return true;
     };
     std::vector<detail::Cone>& cones = q_->kids;
@@ -344,13 +347,14 @@ class FastPlanner final : public PlannerImpl {
     // What u sees in each closed quadrant, as a box (quadrant q as the kQ bits
     // number the cells): the start of the reaches (compute_reach).
     const int UX = static_cast<int>(pu.x), UY = static_cast<int>(pu.y);
-    for (Reach& b : l.sees) b = {static_cast<std::int16_t>(UX), static_cast<std::int16_t>(UY), static_cast<std::int16_t>(UX), static_cast<std::int16_t>(UY)};
+    std::array<std::array<double, 4>, 4> seen;  // per quadrant: x0, y0, x1, y1
+    seen.fill({pu.x, pu.y, pu.x, pu.y});
     auto see = [&](int q, double x0, double y0, double x1, double y1) {
-      Reach& b = l.sees[q];
-      b.x0 = std::min(b.x0, static_cast<std::int16_t>(std::floor(x0)));
-      b.y0 = std::min(b.y0, static_cast<std::int16_t>(std::floor(y0)));
-      b.x1 = std::max(b.x1, static_cast<std::int16_t>(std::ceil(x1)));
-      b.y1 = std::max(b.y1, static_cast<std::int16_t>(std::ceil(y1)));
+      auto& b = seen[static_cast<std::size_t>(q)];
+      b[0] = std::min(b[0], x0);
+      b[1] = std::min(b[1], y0);
+      b[2] = std::max(b[2], x1);
+      b[3] = std::max(b[3], y1);
     };
     for (int dir : {+1, -1}) {
       cones.assign(1, detail::Cone{});
@@ -390,13 +394,88 @@ class FastPlanner final : public PlannerImpl {
       for (int q : {0, 1, 2, 3})
         if ((q == 0 || q == 3) == (dir > 0)) see(q, std::min(UX, end), UY, std::max(UX, end), UY);
     }
+    for (std::size_t q = 0; q < 4; ++q)
+      l.sees[q] = {static_cast<std::int16_t>(std::floor(seen[q][0])), static_cast<std::int16_t>(std::floor(seen[q][1])),
+                   static_cast<std::int16_t>(std::ceil(seen[q][2])), static_cast<std::int16_t>(std::ceil(seen[q][3]))};
     // A line walk may run the width of the map next to the node's rows.
     l.box.x0 = -1;
     l.box.x1 = std::max(l.box.x1, W + 1);
-    std::sort(l.edges.begin(), l.edges.end(), [](const Edge& a, const Edge& b) { return a.key < b.key || (a.key == b.key && a.to < b.to); });
-    l.edges.erase(std::unique(l.edges.begin(), l.edges.end(), [](const Edge& a, const Edge& b) { return a.to == b.to; }), l.edges.end());
+    std::sort(found.begin(), found.end(), [](const Edge& a, const Edge& b) { return a.key < b.key || (a.key == b.key && a.to < b.to); });
+    found.erase(std::unique(found.begin(), found.end(), [](const Edge& a, const Edge& b) { return a.to == b.to; }), found.end());
+    l.edges.assign(found.begin(), found.end());
     edge_count_ += l.edges.size();
   }
+  // A wedge as a range of edge keys: widened past float rounding, and the
+  // keys near its bounds, whose tautness the callers test exactly.
+  struct WedgeKeys {
+    static constexpr float kSlack = 1e-5f;
+    float k_from, k_to, lo, hi;
+    WedgeKeys(Pt from, Pt to) : k_from(diamond(from.x, from.y)), k_to(diamond(to.x, to.y)), lo(k_from - kSlack), hi(k_to + kSlack) {}
+    bool wraps() const { return !(lo <= hi && lo >= 0 && hi < 4); }
+    bool holds(float k) const { return wraps() ? (k >= (lo < 0 ? lo + 4 : lo) || k <= (hi >= 4 ? hi - 4 : hi)) : (k >= lo && k <= hi); }
+    bool near_bound(float k) const {
+      auto near = [](float a, float b) {
+        const float d = std::abs(a - b);
+        return std::min(d, 4 - d) < 3 * kSlack;
+      };
+      return near(k, k_from) || near(k, k_to);
+    }
+  };
+  // Whether a search that reached u from pp takes u's edge e (as
+  // for_each_edge_in_wedge and the expansion's tautness test decide it).
+  // (key, v): the edge's key and far node.
+  bool takes(std::uint32_t u, Pt pp, Pt pu, float key, std::uint32_t v) const {
+    Pt from, to;
+    taut_wedge(u, pp, pu, from, to);
+    const WedgeKeys w(from, to);
+    if (!w.holds(key)) return false;
+    return !w.near_bound(key) || taut(u, pp, pu, pos(v));
+  }
+  // Index of the edge t -> u in t's list, or kNoList. Keys are computed as
+  // build_edges computed them, so the float matches exactly.
+  std::uint32_t edge_index(std::uint32_t t, std::uint32_t u) const {
+    const auto& e = lists_[list_of_[t]].edges;
+    const Pt pt = pos(t), pu = pos(u);
+    const float key = diamond(pu.x - pt.x, pu.y - pt.y);
+    auto it = std::lower_bound(e.begin(), e.end(), key, [](const Edge& x, float v) { return x.key < v; });
+    for (; it != e.end() && it->key == key; ++it)
+      if ((it->to & ~kDeadEnd) == u) return static_cast<std::uint32_t>(it - e.begin());
+    return kNoList;
+  }
+
+  // How many edges a search that reached v from u takes at v: the wedge's
+  // key range less the edges near its bounds that are not taut (only those
+  // are looked at, from the ends of the range).
+  std::uint32_t count_continuations(std::uint32_t u, std::uint32_t v) const {
+    const Pt pu = pos(u), pv = pos(v);
+    Pt from, to;
+    taut_wedge(v, pu, pv, from, to);
+    const auto& e = lists_[list_of_[v]].edges;
+    const WedgeKeys w(from, to);
+    auto first_at_least = [&](float a) {
+      return std::lower_bound(e.begin(), e.end(), a, [](const Edge& x, float k) { return x.key < k; });
+    };
+    auto first_above = [&](float a) {
+      return std::upper_bound(e.begin(), e.end(), a, [](float k, const Edge& x) { return k < x.key; });
+    };
+    std::uint32_t n = 0;
+    auto range = [&](auto b, auto end) {
+      if (b >= end) return;
+      n += static_cast<std::uint32_t>(end - b);
+      auto untaut = [&](const Edge& x) { return !taut(v, pu, pv, pos(x.to & ~kDeadEnd)); };
+      auto f = b;
+      for (; f != end && w.near_bound(f->key); ++f) n -= untaut(*f);
+      for (auto r = end; r != f && w.near_bound((r - 1)->key); --r) n -= untaut(*(r - 1));
+    };
+    if (!w.wraps()) {
+      range(first_at_least(w.lo), first_above(w.hi));
+    } else {
+      range(first_at_least(w.lo < 0 ? w.lo + 4 : w.lo), e.end());
+      range(e.begin(), first_above(w.hi >= 4 ? w.hi - 4 : w.hi));
+    }
+    return n;
+  }
+
   // Cached edges of u in the closed wedge from -> to (counter-clockwise, < 180
   // degrees): f(v, on_edge). The key range is widened past float rounding;
   // on_edge marks the edges near the wedge's two bounds, which the caller
@@ -404,13 +483,8 @@ class FastPlanner final : public PlannerImpl {
   template <class F>
   void for_each_edge_in_wedge(std::uint32_t u, Pt from, Pt to, F&& f) const {
     const auto& e = lists_[list_of_[u]].edges;
-    constexpr float slack = 1e-5f;
-    const float k_from = diamond(from.x, from.y), k_to = diamond(to.x, to.y);
-    const float lo = k_from - slack, hi = k_to + slack;
-    auto near = [&](float a, float b) {
-      const float d = std::abs(a - b);
-      return std::min(d, 4 - d) < 3 * slack;
-    };
+    const WedgeKeys w(from, to);
+    const float lo = w.lo, hi = w.hi;
     auto first_at_least = [&](float a) {
       return std::lower_bound(e.begin(), e.end(), a, [](const Edge& x, float v) { return x.key < v; });
     };
@@ -419,9 +493,9 @@ class FastPlanner final : public PlannerImpl {
     };
     auto run = [&](auto b, auto end) {
       for (; b != end; ++b)
-        f(b->to & ~kDeadEnd, near(b->key, k_from) || near(b->key, k_to), (b->to & kDeadEnd) != 0, static_cast<std::size_t>(b - e.begin()));
+        f(b->to & ~kDeadEnd, w.near_bound(b->key), (b->to & kDeadEnd) != 0, static_cast<std::size_t>(b - e.begin()));
     };
-    if (lo <= hi && lo >= 0 && hi < 4) {
+    if (!w.wraps()) {
       run(first_at_least(lo), first_above(hi));
     } else {  // the wedge wraps through +x
       run(first_at_least(lo < 0 ? lo + 4 : lo), e.end());
@@ -472,7 +546,7 @@ class FastPlanner final : public PlannerImpl {
     if (sees_in_wedge(l, from, to)) return true;
     bool onward = false;
     for_each_edge_in_wedge(v, from, to, [&](std::uint32_t w, bool on_edge, bool, std::size_t j) {
-      if (!onward && l.reach[j].holds(dprobe_) && (!on_edge || taut(v, r, pv, pos(w)))) onward = true;
+      if (!onward && (l.reach.empty() || l.reach[j].holds(dprobe_)) && (!on_edge || taut(v, r, pv, pos(w)))) onward = true;
     });
     return onward;
   }
@@ -509,62 +583,100 @@ class FastPlanner final : public PlannerImpl {
   void compute_reach() {
     reach_valid_ = false;
     if (occ_.width() >= 32767 || occ_.height() >= 32767) return;
+    // The work is done per arrival: "at v from t" is v's own edge v -> t
+    // read backwards, so counting an arrival's ways on reads v's list only
+    // (a random map has millions of edges, and a look-up in another list per
+    // edge is a cache miss each). An edge t -> v whose reverse v's list
+    // lacks has no arrival, is never done and stays unbounded.
     const std::size_t L = lists_.size();
     std::vector<std::uint32_t> base(L + 1, 0);
     for (std::size_t slot = 0; slot < L; ++slot)
       base[slot + 1] = base[slot] + (lists_[slot].owner == kNoList ? 0 : static_cast<std::uint32_t>(lists_[slot].edges.size()));
+    // Per arrival, its ways on not yet done; once done, kDone and its box's
+    // index (only the bounded few need a box: 4 bytes an edge in all).
+    constexpr std::uint32_t kDone = 0x80000000u;
     std::vector<std::uint32_t> pending(base[L]);
-    std::vector<std::pair<std::uint32_t, std::uint32_t>> ready;  // (slot, edge index)
-    // The continuations of u -> v exactly as a search takes them.
-    auto continuations = [&](std::uint32_t u, std::uint32_t v, auto&& f) {
-      const Pt pu = pos(u), pv = pos(v);
-      Pt from, to;
-      taut_wedge(v, pu, pv, from, to);
-      for_each_edge_in_wedge(v, from, to, [&](std::uint32_t w, bool on_edge, bool, std::size_t j) {
-        if (!on_edge || taut(v, pu, pv, pos(w))) f(j);
-      });
-      return wedge_quadrants(from, to);
-    };
+    std::vector<Reach> boxes;
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> ready, dead;  // (slot of v, index of t in v's list)
     for (std::uint32_t slot = 0; slot < L; ++slot) {
       EdgeList& l = lists_[slot];
       if (l.owner == kNoList) continue;
-      l.reach.assign(l.edges.size(), Reach{});
-      for (std::uint32_t i = 0; i < l.edges.size(); ++i) {
-        std::uint32_t n = 0;
-        continuations(l.owner, l.edges[i].to & ~kDeadEnd, [&](std::size_t) { ++n; });
-        pending[base[slot] + i] = n;
-        if (n == 0) ready.emplace_back(slot, i);
+      l.reach.clear();  // empty: every edge unbounded (most lists of a random map)
+      l.flagged = true;  // the dead-end bits are set below, for every list at once
+      for (Edge& e : l.edges) e.to &= ~kDeadEnd;
+      for (std::uint32_t j = 0; j < l.edges.size(); ++j) {
+        const std::uint32_t n = count_continuations(l.edges[j].to, l.owner);
+        pending[base[slot] + j] = n;
+        if (n == 0) ready.emplace_back(slot, j);
       }
     }
+    dead = ready;
     while (!ready.empty()) {
-      const auto [slot, i] = ready.back();
+      const auto [slot, j] = ready.back();
       ready.pop_back();
-      const std::uint32_t u = lists_[slot].owner, v = lists_[slot].edges[i].to & ~kDeadEnd;
-      const EdgeList& lv = lists_[list_of_[v]];
+      const EdgeList& lv = lists_[slot];
+      const std::uint32_t v = lv.owner, t = lv.edges[j].to & ~kDeadEnd;
+      // What the arrival's corner sees in its wedge, and what its ways on reach.
       Reach r{static_cast<std::int16_t>(0x7fff), static_cast<std::int16_t>(0x7fff), static_cast<std::int16_t>(-0x7fff), static_cast<std::int16_t>(-0x7fff)};
-      const unsigned quads = continuations(u, v, [&](std::size_t j) { r.add(lv.reach[j]); });
+      bool bounded = true;
+      const Pt pt = pos(t), pv = pos(v);
+      Pt from, to;
+      taut_wedge(v, pt, pv, from, to);
+      for_each_edge_in_wedge(v, from, to, [&](std::uint32_t w, bool on_edge, bool, std::size_t) {
+        if (on_edge && !taut(v, pt, pv, pos(w))) return;
+        const std::uint32_t k = edge_index(w, v);  // the arrival at w from v
+        const std::uint32_t p = k == kNoList ? 0 : pending[base[list_of_[w]] + k];
+        if (!(p & kDone)) bounded = false;  // (cannot happen: this arrival counted it)
+        else r.add(boxes[p & ~kDone]);
+      });
+      if (!bounded) continue;
+      const unsigned quads = wedge_quadrants(from, to);
       for (int q = 0; q < 4; ++q)
         if (quads >> q & 1u) r.add(lv.sees[static_cast<std::size_t>(q)]);
-      lists_[slot].reach[i] = r;
-      // The edges t -> u that u -> v continues: t in the wedge a path from v
-      // leaves u by (the same bend reversed), then confirmed the way
-      // `continuations` counted it, so that no edge is done too soon.
-      const Pt pu = pos(u), pv = pos(v);
-      Pt from, to;
-      taut_wedge(u, pv, pu, from, to);
-      for_each_edge_in_wedge(u, from, to, [&](std::uint32_t t, bool, bool, std::size_t) {
-        if (list_of_[t] == kNoList || !taut(u, pos(t), pu, pv)) return;
-        const std::uint32_t ts = list_of_[t];
-        const auto& te = lists_[ts].edges;
-        const auto k = std::find_if(te.begin(), te.end(), [&](const Edge& e) { return (e.to & ~kDeadEnd) == u; });
-        if (k == te.end()) return;
-        bool counted = false;
-        continuations(t, u, [&](std::size_t j) { counted |= j == i; });
-        if (!counted) return;
-        const auto ti = static_cast<std::uint32_t>(k - te.begin());
-        if (--pending[base[ts] + ti] == 0) ready.emplace_back(ts, ti);
+      pending[base[slot] + j] = kDone | static_cast<std::uint32_t>(boxes.size());
+      boxes.push_back(r);
+      // The arrivals at t (from s) whose ways on include t -> v: s in the wedge
+      // a path from v leaves t by (the same bend reversed), confirmed the way
+      // count_continuations counted it. The arrival at t from s is t's edge
+      // to s, so its index is s's place in t's list.
+      const std::uint32_t tv = edge_index(t, v);
+      if (tv == kNoList) continue;
+      const std::uint32_t ts = list_of_[t];
+      const float key_tv = lists_[ts].edges[tv].key;
+      taut_wedge(t, pv, pt, from, to);
+      for_each_edge_in_wedge(t, from, to, [&](std::uint32_t s, bool, bool, std::size_t i) {
+        const Pt ps = pos(s);
+        if (!taut(t, ps, pt, pv) || !takes(t, ps, pt, key_tv, v)) return;
+        std::uint32_t& p = pending[base[ts] + i];
+        if (!(p & kDone) && --p == 0) ready.emplace_back(ts, static_cast<std::uint32_t>(i));
       });
     }
+    // Onto the edges searches take: the reach of u -> v is that of the
+    // arrival at v from u. Only bounded arrivals are looked up.
+    auto edge_of = [&](std::uint32_t slot, std::uint32_t j) -> Edge* {
+      const std::uint32_t v = lists_[slot].owner, u = lists_[slot].edges[j].to & ~kDeadEnd;
+      const std::uint32_t i = edge_index(u, v);
+      return i == kNoList ? nullptr : &lists_[list_of_[u]].edges[i];
+    };
+    for (std::uint32_t slot = 0; slot < L; ++slot) {
+      const EdgeList& lv = lists_[slot];
+      if (lv.owner == kNoList) continue;
+      for (std::uint32_t j = 0; j < lv.edges.size(); ++j) {
+        const std::uint32_t p = pending[base[slot] + j];
+        if (!(p & kDone)) continue;
+        const Reach& r = boxes[p & ~kDone];
+        const std::uint32_t u = lv.edges[j].to & ~kDeadEnd;
+        const std::uint32_t i = edge_index(u, lv.owner);
+        if (i == kNoList) continue;
+        EdgeList& lu = lists_[list_of_[u]];
+        if (lu.reach.empty()) lu.reach.assign(lu.edges.size(), Reach{});
+        lu.reach[i] = r;
+      }
+    }
+    // Dead ends (as flag_dead_ends marks them: the reverse edge is in v's
+    // list by construction).
+    for (const auto& [slot, j] : dead)
+      if (Edge* e = edge_of(slot, j)) e->to |= kDeadEnd;
     reach_valid_ = true;
   }
 

@@ -57,6 +57,35 @@ TEST(FastPlanner, SearchStaysNearTheOptimalPath) {
   EXPECT_LE(r.expanded, 4u);  // the A* key keeps the search off the cluttered half
 }
 
+TEST(FastPlanner, WarmUpSkipsPocketsThatCannotLeadToD) {
+  // S below a wall of pockets, D above it: the way runs through the gap at
+  // the right. The teeth between the pockets face D, so a plain A* tries
+  // them; after warm_up() their edges carry the box of all they can lead to,
+  // and D is outside it.
+  const ap::Grid grid = ap::Grid::parse_ascii(
+      "..........................\n"
+      "########################..\n"
+      "#.#.#.#.#.#.#.#.#.#.#.#...\n"
+      "#.#.#.#.#.#.#.#.#.#.#.#...\n"
+      "#.#.#.#.#.#.#.#.#.#.#.#...\n"
+      "..........................\n"
+      "..........................\n",
+      "pockets");
+  const ap::Vec2 s(0.5, 0.5), d(0.5, 6.5);
+  ap::Planner warm(grid);
+  warm.warm_up();
+  ap::Planner lazy(grid);  // the same edges, cached by earlier queries
+  for (int i = 0; i < 3; ++i) lazy.plan(s, d);
+  const ap::PlanResult a = warm.plan(s, d), b = lazy.plan(s, d);
+  ASSERT_TRUE(a.found());
+  ASSERT_TRUE(b.found());
+  const reference::Graph ref(reference::Map::from(grid), true);
+  EXPECT_NEAR(a.length, ref.shortest(s, d), 1e-9);
+  EXPECT_NEAR(b.length, a.length, 1e-9);
+  EXPECT_LT(a.expanded, b.expanded);
+  EXPECT_LE(a.expanded, 4u);
+}
+
 TEST(FastPlanner, UnreachableIsAStatus) {
   const ap::Grid grid = ap::Grid::parse_ascii("..#..\n..#..\n..#..\n", "split");
   ap::Planner planner(grid);

@@ -1,7 +1,8 @@
 // Every query of the MovingAI maps shipped in scenarios/maps: the any-angle
 // length is never longer than the .scen reference (an 8- or 4-connected grid
 // optimum), every path is obstacle-free by the reference checker, and the paper
-// method agrees with the fast one where it runs in reasonable time.
+// method agrees with the fast one where it runs in reasonable time. A planner
+// after warm_up() gives the same lengths as one filling its cache as it goes.
 #include "autodrone/planner/planner.hpp"
 #include "reference.hpp"
 
@@ -48,10 +49,17 @@ TEST_P(MovingAiMap, NeverLongerThanTheGridReference) {
   ASSERT_GT(queries.size(), 50u);
   const reference::Map ref = reference::Map::from(grid);
   ap::Planner planner(grid);
+  // The same queries after warm_up(), which prunes by dead ends and reach
+  // boxes: the same lengths.
+  ap::Planner warm(grid);
+  warm.warm_up();
   for (std::size_t i = 0; i < queries.size(); ++i) {
     const Query& q = queries[i];
     const ap::PlanResult r = planner.plan(q.from, q.to);
     ASSERT_TRUE(r.found()) << "query " << i << ": " << r.reason;
+    const ap::PlanResult w = warm.plan(q.from, q.to);
+    ASSERT_TRUE(w.found()) << "query " << i << " (warmed up): " << w.reason;
+    ASSERT_NEAR(w.length, r.length, 1e-9) << "query " << i << " (warmed up)";
     ASSERT_LE(r.length, q.reference + 1e-4) << "query " << i;
     // Any-angle paths are at least the straight line.
     ASSERT_GE(r.length, (q.to - q.from).norm() - 1e-9);

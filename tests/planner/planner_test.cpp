@@ -240,6 +240,9 @@ TEST(PlannerUpdate, ChangedCellsGiveTheSameAnswersAsARebuild) {
       for (int dy = 0; dy < 3; ++dy)
         for (int dx = 0; dx < 4; ++dx) changes.push_back({{x + dx, y + dy}, dx > 0, 1e9});
       planner.update(changes);
+      // Warming up again now and then: the reach boxes are found afresh over
+      // lists rebuilt since, in reused slots.
+      if (round % 10 == 9) planner.warm_up();
       for (const auto& c : changes) grid.set(c.cell.x, c.cell.y, c.blocked, c.height_m);
       ASSERT_EQ(planner.grid(), grid);
       ASSERT_EQ(planner.search_grid(), grid.inflated(clearance));

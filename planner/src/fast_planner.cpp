@@ -39,6 +39,7 @@ class FastPlanner final : public PlannerImpl {
                      " cells is too large for the fast method (at most 2^31 cell corners)");
     looked_.assign(points, 0);
     list_of_.assign(points, kNoList);
+    flagged_.assign(points, 0);
     live_nodes_ = count_nodes(0, 0, occ_.width(), occ_.height());
     const std::uint64_t w1 = static_cast<std::uint64_t>(occ_.width()) + 1;
     row_shift_ = 31 + static_cast<int>(std::bit_width(w1 - 1));
@@ -51,6 +52,7 @@ class FastPlanner final : public PlannerImpl {
     const auto t0 = std::chrono::steady_clock::now();
     q_ = &scratch();
     lists_.reserve(live_nodes_);  // one list per node: no slack from doubling
+    boxes_.reserve(live_nodes_);
     for (std::uint32_t id = 0; id < looked_.size(); ++id) {
       if (!is_node(id)) continue;
       looked_[id] = 1;
@@ -72,12 +74,11 @@ class FastPlanner final : public PlannerImpl {
     for (int Y = Y0; Y <= Y1; ++Y)
       for (int X = X0; X <= X1; ++X) looked_[lattice(X, Y)] = 0;
     // Every cached scan that looked at the changed area is stale.
-    for (std::uint32_t slot = 0; slot < lists_.size(); ++slot) {
-      const EdgeList& l = lists_[slot];
-      if (l.owner == kNoList) continue;
-      const Box& b = l.box;
+    // (The boxes sit apart from the lists: this loop reads them all.)
+    for (std::uint32_t slot = 0; slot < boxes_.size(); ++slot) {
+      const Box& b = boxes_[slot];
       if (b.x1 < x0 || b.x0 > x1 + 1 || b.y1 < y0 || b.y0 > y1 + 1) continue;
-      drop_edges(l.owner);
+      drop_edges(lists_[slot].owner);
     }
   }
 
@@ -199,11 +200,12 @@ class FastPlanner final : public PlannerImpl {
     // this list held: they look again (flag_dead_ends flags only edges whose
     // reverse is here).
     for (const Edge& e : l.edges)
-      if (const std::uint32_t v = e.to & ~kDeadEnd; list_of_[v] != kNoList) lists_[list_of_[v]].flagged = false;
+      flagged_[e.to & ~kDeadEnd] = 0;
     edge_count_ -= l.edges.size();
-    l.edges.clear();
-    l.edges.shrink_to_fit();
+    l.edges = {};
+    l.reach = {};
     l.owner = kNoList;
+    boxes_[list_of_[id]] = Box{};  // overlaps nothing
     free_lists_.push_back(list_of_[id]);
     list_of_[id] = kNoList;
   }
@@ -234,7 +236,7 @@ class FastPlanner final : public PlannerImpl {
     if (!all) taut_wedge(u, pos_or_s(search_(u).parent), pu, from, to);
     if (!all && looked_[u]) {
       if (list_of_[u] == kNoList) build_edges(u);
-      if (!lists_[list_of_[u]].flagged) flag_dead_ends(u);
+      if (!flagged_[u]) flag_dead_ends(u);
       const Pt pp = pos_or_s(search_(u).parent);
       const double gu = search_(u).g;
       const EdgeList& lu = lists_[list_of_[u]];
@@ -319,15 +321,17 @@ class FastPlanner final : public PlannerImpl {
     } else {
       slot = static_cast<std::uint32_t>(lists_.size());
       lists_.emplace_back();
+      boxes_.emplace_back();
     }
     list_of_[u] = slot;
     EdgeList& l = lists_[slot];
     l.owner = u;
-    l.flagged = false;
+    flagged_[u] = 0;
     reach_valid_ = false;  // the new list has no reach yet
     const Pt pu = pos(u);
     const int W = occ_.width(), H = occ_.height();
-    l.box = {static_cast<int>(pu.x) - 1, static_cast<int>(pu.y) - 1, static_cast<int>(pu.x) + 1, static_cast<int>(pu.y) + 1};
+    Box& box = boxes_[slot];
+    box = {static_cast<int>(pu.x) - 1, static_cast<int>(pu.y) - 1, static_cast<int>(pu.x) + 1, static_cast<int>(pu.y) + 1};
     // Found into scratch, then copied at their exact size (a growing vector
     // would leave half its room unused on many lists).
     thread_local std::vector<Edge> found;
@@ -366,11 +370,11 @@ class FastPlanner final : public PlannerImpl {
           if (h0 > 0 && c.lo.d > 0) xmin = pu.x + std::min(c.lo.n / c.lo.d * h0, c.lo.n / c.lo.d * h1);
           if (h0 > 0 && c.hi.d > 0) xmax = pu.x + std::max(c.hi.n / c.hi.d * h0, c.hi.n / c.hi.d * h1);
           if (h0 <= 0) xmin = xmax = pu.x;
-          l.box.x0 = std::min(l.box.x0, static_cast<int>(std::floor(std::max(-1.0, xmin))) - 1);
-          l.box.x1 = std::max(l.box.x1, static_cast<int>(std::ceil(std::min(W + 1.0, xmax))) + 1);
+          box.x0 = std::min(box.x0, static_cast<int>(std::floor(std::max(-1.0, xmin))) - 1);
+          box.x1 = std::max(box.x1, static_cast<int>(std::ceil(std::min(W + 1.0, xmax))) + 1);
         }
-        l.box.y0 = std::min(l.box.y0, j);
-        l.box.y1 = std::max(l.box.y1, j + 1);
+        box.y0 = std::min(box.y0, j);
+        box.y1 = std::max(box.y1, j + 1);
         next.clear();
         for (const detail::Cone& c : cones) detail::cross_strip(occ_, pu, dir, j, c, corner, next);
         // The children hold every ray that runs free through this strip.
@@ -398,8 +402,8 @@ class FastPlanner final : public PlannerImpl {
       l.sees[q] = {static_cast<std::int16_t>(std::floor(seen[q][0])), static_cast<std::int16_t>(std::floor(seen[q][1])),
                    static_cast<std::int16_t>(std::ceil(seen[q][2])), static_cast<std::int16_t>(std::ceil(seen[q][3]))};
     // A line walk may run the width of the map next to the node's rows.
-    l.box.x0 = -1;
-    l.box.x1 = std::max(l.box.x1, W + 1);
+    box.x0 = -1;
+    box.x1 = std::max(box.x1, W + 1);
     std::sort(found.begin(), found.end(), [](const Edge& a, const Edge& b) { return a.key < b.key || (a.key == b.key && a.to < b.to); });
     found.erase(std::unique(found.begin(), found.end(), [](const Edge& a, const Edge& b) { return a.to == b.to; }), found.end());
     l.edges.assign(found.begin(), found.end());
@@ -512,11 +516,11 @@ class FastPlanner final : public PlannerImpl {
   // nothing is marked.
   void flag_dead_ends(std::uint32_t u) {
     EdgeList& l = lists_[list_of_[u]];
-    l.flagged = true;
+    flagged_[u] = 1;
     for (Edge& e : l.edges) e.to &= ~kDeadEnd;
     for (const Edge& e : l.edges)
       if (list_of_[e.to] == kNoList) {
-        l.flagged = false;
+        flagged_[u] = 0;
         return;
       }
     const Pt pu = pos(u);
@@ -602,7 +606,7 @@ class FastPlanner final : public PlannerImpl {
       EdgeList& l = lists_[slot];
       if (l.owner == kNoList) continue;
       l.reach.clear();  // empty: every edge unbounded (most lists of a random map)
-      l.flagged = true;  // the dead-end bits are set below, for every list at once
+      flagged_[l.owner] = 1;  // the dead-end bits are set below, for every list at once
       for (Edge& e : l.edges) e.to &= ~kDeadEnd;
       for (std::uint32_t j = 0; j < l.edges.size(); ++j) {
         const std::uint32_t n = count_continuations(l.edges[j].to, l.owner);
@@ -829,8 +833,9 @@ class FastPlanner final : public PlannerImpl {
     float key;  // direction from the node as a pseudo-angle (see diamond)
     std::uint32_t to;  // the node, and kDeadEnd
   };
-  struct Box {
-    int x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+  struct Box {  // the default overlaps no cell
+    int x0 = std::numeric_limits<int>::max(), y0 = std::numeric_limits<int>::max();
+    int x1 = std::numeric_limits<int>::min(), y1 = std::numeric_limits<int>::min();
   };
   // A box of lattice coordinates; x0 > x1 means everywhere.
   struct Reach {
@@ -854,8 +859,6 @@ class FastPlanner final : public PlannerImpl {
   struct EdgeList {
     std::uint32_t owner = 0;  // node whose edges these are, kNoList once freed
     std::vector<Edge> edges;
-    Box box;               // cells the scan looked at
-    bool flagged = false;  // the kDeadEnd bits are up to date (flag_dead_ends)
     std::array<Reach, 4> sees;  // what the owner sees in each closed quadrant
     std::vector<Reach> reach;   // per edge, while reach_valid_ (compute_reach)
   };
@@ -864,7 +867,11 @@ class FastPlanner final : public PlannerImpl {
   static constexpr std::uint32_t kNoList = 0xffffffffu;
   std::vector<std::uint8_t> looked_;     // expanded at least once (any query)
   std::vector<std::uint32_t> list_of_;   // index into lists_, or kNoList
+  // Per lattice point: its list's kDeadEnd bits are up to date. A byte array
+  // apart from the lists, as dropping a list clears it for every neighbour.
+  std::vector<std::uint8_t> flagged_;
   std::vector<EdgeList> lists_;
+  std::vector<Box> boxes_;  // per list: the cells its scan looked at (for changes)
   std::vector<std::uint32_t> free_lists_;
   std::size_t edge_count_ = 0;
   bool reach_valid_ = false;  // every list's reach is up to date

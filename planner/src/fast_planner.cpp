@@ -133,13 +133,15 @@ class FastPlanner final : public PlannerImpl {
       return;
     }
     out.status = Status::found;
-    std::vector<Pt> rev;
+    std::vector<Pt>& rev = q.path;
+    rev.clear();
     for (std::uint32_t v = D_; v != S_; v = search_(v).parent) rev.push_back(v == D_ ? d : pos(v));
     rev.push_back(s);
     // A chain of collinear corners (line walks hand on at the first node they
     // meet) is one leg: only real deflections are waypoints. Corners are
     // lattice points, so the collinearity test is exact.
     out.waypoints.clear();
+    out.waypoints.reserve(rev.size());
     for (auto it = rev.rbegin(); it != rev.rend(); ++it) {
       const std::size_t m = out.waypoints.size();
       if (m >= 2) {
@@ -910,6 +912,7 @@ class FastPlanner final : public PlannerImpl {
     Entries search;
     std::vector<ConeNode> cones;
     std::vector<detail::Cone> kids;
+    std::vector<Pt> path;  // D back to S
     detail::RadixHeap heap;
     std::uint32_t query = 0;
   };

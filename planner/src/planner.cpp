@@ -120,6 +120,8 @@ PlanResult Planner::plan(const Vec2& from, const Vec2& to) {
     out.edges = raw.edges;
     out.expanded = raw.expanded;
     if (raw.found()) {
+      out.waypoints.reserve(raw.waypoints.size());
+      out.headings_deg.reserve(raw.waypoints.size() - 1);
       for (std::size_t i = 0; i < raw.waypoints.size(); ++i) {
         // Exact endpoints as given; interior points are corners, scaled.
         if (i == 0) out.waypoints.push_back(from);

@@ -107,7 +107,14 @@ QueryFigures measure_queries(const ap::Grid& grid, const std::vector<std::pair<a
   for (auto& [a, b] : qs) cq.push_back(cold.plan(a, b).query_us);
   ap::Planner planner(grid);
   f.warm_up_us = planner.warm_up();
-  for (auto& [a, b] : qs) q.push_back(planner.plan(a, b).query_us);
+  // Warm queries run in five passes over the list; a query's time is its
+  // median pass, so that one preempted run on this shared 2-core VM does not
+  // stand for it (a cold pass can only run once: its cache fills).
+  constexpr int kPasses = 5;
+  std::vector<std::vector<double>> runs(qs.size());
+  for (int pass = 0; pass < kPasses; ++pass)
+    for (std::size_t i = 0; i < qs.size(); ++i) runs[i].push_back(planner.plan(qs[i].first, qs[i].second).query_us);
+  for (auto& r : runs) q.push_back(median(r));
   f.median_us = median(q);
   f.p95_us = pct(q, 0.95);
   f.cold_median_us = median(cq);

@@ -722,7 +722,12 @@ class FastPlanner final : public PlannerImpl {
       const auto v = static_cast<std::uint32_t>(lattice(X, Y));
       const Pt pv{double(X), double(Y)};
       if (!(is_node(v) && tangent(v, X - r.x, Y - r.y) && (c.root == S_ || taut(c.root, pp, r, pv)))) return false;
-      if (leads_to_d(v, r, pv)) relax(v, g + detail::dist(r, pv), c.root, pv);
+      // The reach test costs a wedge look-up: not for a corner relax would
+      // pass over anyway.
+      const double gv = g + detail::dist(r, pv);
+      const NodeSearch& sv = search_(v);
+      const bool settled = (sv.stamp >> 1) == query_ && (closed(sv) || sv.g <= gv);
+      if (settled || leads_to_d(v, r, pv)) relax(v, gv, c.root, pv);
       return true;
     };
     while (true) {

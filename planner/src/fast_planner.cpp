@@ -56,9 +56,12 @@ class FastPlanner final : public PlannerImpl {
     for (std::uint32_t id = 0; id < looked_.size(); ++id) {
       if (!is_node(id)) continue;
       looked_[id] = 1;
-      if (list_of_[id] == kNoList) build_edges(id);
+      // A list a query built has no boxes of what its corner sees: rebuilt.
+      if (list_of_[id] != kNoList && !lists_[list_of_[id]].has_sees) drop_edges(id);
+      if (list_of_[id] == kNoList) build_edges(id, true);
     }
     compute_reach();
+    warmed_ = true;
     return detail::elapsed_us(t0);
   }
 
@@ -238,7 +241,11 @@ class FastPlanner final : public PlannerImpl {
     if (!all) taut_wedge(u, pos_or_s(search_(u).parent), pu, from, to);
     if (!all && looked_[u]) {
       if (list_of_[u] == kNoList) build_edges(u);
-      if (!flagged_[u]) flag_dead_ends(u);
+      // A planner that was warmed up keeps its marks current after changes;
+      // a cold one does without (on a random map the marking costs more
+      // than the few dead ends save).
+      if (warmed_ && !flagged_[u]) flag_dead_ends(u);
+      const bool marked = flagged_[u] != 0;  // the kDeadEnd bits are current
       const Pt pp = pos_or_s(search_(u).parent);
       const double gu = search_(u).g;
       const EdgeList& lu = lists_[list_of_[u]];
@@ -253,7 +260,7 @@ class FastPlanner final : public PlannerImpl {
         if (closed(search_(v)) || (on_edge && !taut(u, pp, pu, pv))) return;
         // Past a dead end only D can follow: unless D lies in the way on,
         // the corner is no step of this query's path.
-        if (dead_end && !taut(v, pu, pv, d_)) return;
+        if (dead_end && marked && !taut(v, pu, pv, d_)) return;
         relax(v, gu + detail::dist(pu, pv), u, pv);
       });
       return;
@@ -315,7 +322,9 @@ class FastPlanner final : public PlannerImpl {
   }
   // Every corner u sees along a line tangent to the obstacles at both ends,
   // sorted by angle, and the box of cells the scan looked at (for changes).
-  void build_edges(std::uint32_t u) {
+  // with_sees: also the boxes of what u sees (for warm_up's reach; a query
+  // building a list on the way does without them).
+  void build_edges(std::uint32_t u, bool with_sees = false) {
     std::uint32_t slot;
     if (!free_lists_.empty()) {
       slot = free_lists_.back();
@@ -380,18 +389,20 @@ class FastPlanner final : public PlannerImpl {
         next.clear();
         for (const detail::Cone& c : cones) detail::cross_strip(occ_, pu, dir, j, c, corner, next);
         // The children hold every ray that runs free through this strip.
-        for (const detail::Cone& k : next) {
-          const double lo = k.lo.n / k.lo.d, hi = k.hi.n / k.hi.d;
-          const double xmin = pu.x + std::min(lo * h0, lo * h1), xmax = pu.x + std::max(hi * h0, hi * h1);
-          const int right = dir > 0 ? 0 : 3, left = dir > 0 ? 1 : 2;
-          if (xmax >= pu.x) see(right, std::max(xmin, pu.x), j, xmax, j + 1);
-          if (xmin <= pu.x) see(left, xmin, j, std::min(xmax, pu.x), j + 1);
-        }
+        if (with_sees)
+          for (const detail::Cone& k : next) {
+            const double lo = k.lo.n / k.lo.d, hi = k.hi.n / k.hi.d;
+            const double xmin = pu.x + std::min(lo * h0, lo * h1), xmax = pu.x + std::max(hi * h0, hi * h1);
+            const int right = dir > 0 ? 0 : 3, left = dir > 0 ? 1 : 2;
+            if (xmax >= pu.x) see(right, std::max(xmin, pu.x), j, xmax, j + 1);
+            if (xmin <= pu.x) see(left, xmin, j, std::min(xmax, pu.x), j + 1);
+          }
         std::swap(cones, next);
       }
       detail::walk_line(occ_, pu, dir, corner);
       // Along u's own lattice line, as far as one can fly (the walk above
       // stops at the first node).
+      if (!with_sees) continue;
       int end = UX;
       for (int c = dir > 0 ? UX : UX - 1; c >= 0 && c < W && !(occ_.blocked(c, UY - 1) && occ_.blocked(c, UY)); c += dir) {
         end = dir > 0 ? c + 1 : c;
@@ -400,6 +411,7 @@ class FastPlanner final : public PlannerImpl {
       for (int q : {0, 1, 2, 3})
         if ((q == 0 || q == 3) == (dir > 0)) see(q, std::min(UX, end), UY, std::max(UX, end), UY);
     }
+    l.has_sees = with_sees;
     for (std::size_t q = 0; q < 4; ++q)
       l.sees[q] = {static_cast<std::int16_t>(std::floor(seen[q][0])), static_cast<std::int16_t>(std::floor(seen[q][1])),
                    static_cast<std::int16_t>(std::ceil(seen[q][2])), static_cast<std::int16_t>(std::ceil(seen[q][3]))};
@@ -518,28 +530,15 @@ class FastPlanner final : public PlannerImpl {
   // nothing is marked.
   void flag_dead_ends(std::uint32_t u) {
     EdgeList& l = lists_[list_of_[u]];
-    flagged_[u] = 1;
-    for (Edge& e : l.edges) e.to &= ~kDeadEnd;
+    // Until then the bits are not read (flagged_ stays 0), so a cold planner
+    // pays only this scan, which stops at the first neighbour without a list.
     for (const Edge& e : l.edges)
-      if (list_of_[e.to] == kNoList) {
-        flagged_[u] = 0;
-        return;
-      }
-    const Pt pu = pos(u);
+      if (list_of_[e.to & ~kDeadEnd] == kNoList) return;
     for (Edge& e : l.edges) {
-      const std::uint32_t v = e.to;
-      const Pt pv = pos(v);
-      Pt from, to;
-      taut_wedge(v, pu, pv, from, to);
-      bool onward = false;
-      for_each_edge_in_wedge(v, from, to, [&](std::uint32_t w, bool on_edge, bool, std::size_t) {
-        if (!on_edge || taut(v, pu, pv, pos(w))) onward = true;
-      });
-      if (onward) continue;
-      const auto& back = lists_[list_of_[v]].edges;
-      const bool reverse = std::any_of(back.begin(), back.end(), [&](const Edge& b) { return (b.to & ~kDeadEnd) == u; });
-      if (reverse) e.to |= kDeadEnd;
+      e.to &= ~kDeadEnd;
+      if (count_continuations(u, e.to) == 0 && edge_index(e.to, u) != kNoList) e.to |= kDeadEnd;
     }
+    flagged_[u] = 1;
   }
 
   // Whether a path arriving at corner v from r could go on to D, by the
@@ -866,7 +865,8 @@ class FastPlanner final : public PlannerImpl {
   struct EdgeList {
     std::uint32_t owner = 0;  // node whose edges these are, kNoList once freed
     std::vector<Edge> edges;
-    std::array<Reach, 4> sees;  // what the owner sees in each closed quadrant
+    std::array<Reach, 4> sees;  // what the owner sees in each closed quadrant (if has_sees)
+    bool has_sees = false;
     std::vector<Reach> reach;   // per edge, while reach_valid_ (compute_reach)
   };
   // Top bit of Edge::to (node ids stay below 2^31): the edge leads to a dead end.
@@ -882,6 +882,7 @@ class FastPlanner final : public PlannerImpl {
   std::vector<std::uint32_t> free_lists_;
   std::size_t edge_count_ = 0;
   bool reach_valid_ = false;  // every list's reach is up to date
+  bool warmed_ = false;       // warm_up() ran (dead ends are then kept marked)
   // Per-query scratch: one per thread, shared by every planner on it, sized
   // to the largest map seen and reused (Detour's way: a fresh planner
   // allocates nothing to search). Entries count for the query whose stamp

@@ -1,5 +1,7 @@
 #include "dds_bridge.hpp"
 
+#include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <limits>
 
@@ -384,6 +386,15 @@ void DdsBridge::shutdown(const RunState& run) {
     s.name = c_str(o.name);
     obstacle_writer_.dispose(s);
   }
+  // The reply to a stop (and the last events) must reach their readers
+  // before the participant goes: unacknowledged reliable samples die with
+  // it, and on a loaded machine the client then waits for a reply that never
+  // comes. Bounded, as a reader that went away never acknowledges.
+  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(3);
+  auto left = [&] { return std::max(std::chrono::milliseconds(1), std::chrono::duration_cast<std::chrono::milliseconds>(until - std::chrono::steady_clock::now())); };
+  (void)reply_writer_.wait_for_acks(left());
+  (void)event_writer_.wait_for_acks(left());
+  (void)status_writer_.wait_for_acks(left());
 }
 
 }  // namespace autodrone::server

@@ -147,6 +147,15 @@ class Writer {
   }
   /// Waits until at least `n` readers match; false on timeout.
   bool wait_matched(uint32_t n, std::chrono::milliseconds timeout) const;
+  /// Waits until every matched reliable reader has acknowledged what was
+  /// written; false on timeout (a reader that went away never does). A
+  /// process about to exit calls it, or its last samples can die with it.
+  bool wait_for_acks(std::chrono::milliseconds timeout) const {
+    const dds_return_t rc = dds_wait_for_acks(writer_.get(), DDS_MSECS(timeout.count()));
+    if (rc == DDS_RETCODE_TIMEOUT) return false;
+    check(rc, "dds_wait_for_acks " + topic_);
+    return true;
+  }
   dds_entity_t get() const { return writer_.get(); }
 
  private:

@@ -361,6 +361,10 @@ void DdsBridge::reply(const Request& r, bool accepted, const std::string& reason
 
 void DdsBridge::wait_for_requests(std::chrono::nanoseconds timeout) { requests_.wait(timeout); }
 
+bool DdsBridge::replies_reach_every_client() const {
+  return reply_writer_.matched() >= order_reader_.matched() + command_reader_.matched();
+}
+
 void DdsBridge::shutdown(const RunState& run) {
   {
     std::lock_guard lock(mutex_);

@@ -62,6 +62,11 @@ class DdsBridge {
   std::vector<Request> take_requests();
   /// Answers a request on the Reply topic.
   void reply(const Request& r, bool accepted, const std::string& reason, const std::string& subject);
+  /// Whether a reply written now reaches every client that can send requests:
+  /// the Reply writer matches at least as many readers as the request readers
+  /// match writers. (Discovery is not symmetric: a client may see the server
+  /// before the server sees the client's reply reader.)
+  bool replies_reach_every_client() const;
   /// Waits up to `timeout` for a request to arrive.
   void wait_for_requests(std::chrono::nanoseconds timeout);
   /// Final Status, then disposes the drone, obstacle and plan instances.

@@ -137,6 +137,10 @@ int main(int argc, char** argv) {
   Answer replied;
   std::function<void(bool, const std::string&, const std::string&)> answer;
   bool stop_requested = false;
+  // The stop's request and whether its reply went out while every client's
+  // reply reader was matched (else the server lingers for the client's repeat).
+  std::pair<std::string, std::uint64_t> stop_key;
+  bool stop_heard = false;
   auto done = [&] { return until_done ? world.finished() : world.time() >= def.end_time; };
 
   try {
@@ -187,6 +191,7 @@ int main(int argc, char** argv) {
             else { run.speed = pace.speed = r.value; pace.anchor(world.time()); }
           } else if (r.command == "stop") {
             stop_requested = true;
+            stop_key = key;
           } else if (r.command == "add_obstacle" || r.command == "remove_obstacle") {
             const bool add = r.command == "add_obstacle";
             if (r.polygon.points.size() < 3) why = "polygon needs at least 3 points";
@@ -203,7 +208,10 @@ int main(int argc, char** argv) {
           answer(why.empty(), why, r.command);
         }
       }
-      if (stop_requested) break;
+      if (stop_requested) {
+        stop_heard = !bridge || bridge->replies_reach_every_client();
+        break;
+      }
       const bool can_step = !run.paused || step_budget > 0;
       if (can_step) {
         const auto due = pace.due(world.time());
@@ -246,6 +254,29 @@ int main(int argc, char** argv) {
   const double wall = seconds_since(t0);
   if (tty) std::fprintf(stderr, "\n");
   run.finished = true;
+  // A stop's reply written before the server saw the client's reply reader
+  // is lost, and the client repeats its request after a second: stay up to
+  // answer the repeat (at most 5 s; new requests are turned away).
+  if (bridge && stop_requested && !stop_heard) {
+    try {
+      const auto until = Clock::now() + std::chrono::seconds(5);
+      while (!stop_heard && !g_signalled && Clock::now() < until) {
+        bridge->wait_for_requests(std::chrono::milliseconds(20));
+        for (const server::Request& r : bridge->take_requests()) {
+          const auto key = std::make_pair(r.client_id, r.request_id);
+          if (auto seen = answered.find(key); seen != answered.end()) {
+            const bool reaches = bridge->replies_reach_every_client();
+            bridge->reply(r, seen->second.accepted, seen->second.reason, seen->second.subject);
+            if (key == stop_key && reaches) stop_heard = true;
+          } else {
+            bridge->reply(r, false, "the server is stopping", r.is_order ? r.order.id : r.command);
+          }
+        }
+      }
+    } catch (const autodrone::dds::Error& e) {
+      std::cerr << "\nautodrone-server: DDS: " << e.what() << "\n";
+    }
+  }
   if (bridge) {
     try {
       bridge->shutdown(run);

@@ -194,6 +194,12 @@ class Reader {
   }
   /// Blocks until data is available or `timeout` passes; false on timeout.
   bool wait(std::chrono::milliseconds timeout) const;
+  /// Writers currently matched.
+  uint32_t matched() const {
+    dds_subscription_matched_status_t st{};
+    check(dds_get_subscription_matched_status(reader_.get(), &st), "dds_get_subscription_matched_status " + topic_);
+    return st.current_count;
+  }
   dds_entity_t get() const { return reader_.get(); }
 
  private:

@@ -5,6 +5,7 @@
 // Exit 0 when done, 1 on a DDS failure, 2 on a usage error or a bad file.
 #include "common.hpp"
 
+#include <algorithm>
 #include <fstream>
 #include <map>
 #include <memory>
@@ -78,9 +79,17 @@ int main(int argc, char** argv) {
         writers[e.topic] = std::make_unique<AnyWriter>(p, *topics[e.topic]);
       }
     const auto wait_until = std::chrono::steady_clock::now() + std::chrono::duration<double>(wait);
-    for (auto& [info, w] : writers)
-      while (std::chrono::steady_clock::now() < wait_until && !dds::wait_for_matched_publication(w->get(), 1, 10ms)) {
+    bool all_matched = true;
+    for (auto& [info, w] : writers) {
+      bool matched = false;
+      while (!(matched = dds::wait_for_matched_publication(w->get(), 1, 10ms)) && std::chrono::steady_clock::now() < wait_until) {
       }
+      all_matched = all_matched && matched;
+    }
+    // Discovery is not symmetric: a writer that sees its reader can be seen
+    // by it a little later, and a volatile reader misses what came before.
+    // A quarter second more (at most --wait) lets the reader side catch up.
+    if (all_matched && wait > 0) std::this_thread::sleep_for(std::min(250ms, std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::duration<double>(wait))));
     const auto t0 = std::chrono::steady_clock::now();
     const double first = entries.empty() ? 0 : entries.front().t;
     for (const Entry& e : entries) {

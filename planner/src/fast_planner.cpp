@@ -657,31 +657,28 @@ class FastPlanner final : public PlannerImpl {
       });
     }
     // Onto the edges searches take: the reach of u -> v is that of the
-    // arrival at v from u. Only bounded arrivals are looked up.
-    auto edge_of = [&](std::uint32_t slot, std::uint32_t j) -> Edge* {
+    // arrival at v from u. Only bounded arrivals are looked up (every dead
+    // end is one: its box came from its sight alone).
+    auto edge_of = [&](std::uint32_t slot, std::uint32_t j) -> std::pair<EdgeList*, std::uint32_t> {
       const std::uint32_t v = lists_[slot].owner, u = lists_[slot].edges[j].to & ~kDeadEnd;
       const std::uint32_t i = edge_index(u, v);
-      return i == kNoList ? nullptr : &lists_[list_of_[u]].edges[i];
+      return {i == kNoList ? nullptr : &lists_[list_of_[u]], i};
     };
     for (std::uint32_t slot = 0; slot < L; ++slot) {
-      const EdgeList& lv = lists_[slot];
-      if (lv.owner == kNoList) continue;
-      for (std::uint32_t j = 0; j < lv.edges.size(); ++j) {
+      if (lists_[slot].owner == kNoList) continue;
+      for (std::uint32_t j = 0; j < lists_[slot].edges.size(); ++j) {
         const std::uint32_t p = pending[base[slot] + j];
         if (!(p & kDone)) continue;
-        const Reach& r = boxes[p & ~kDone];
-        const std::uint32_t u = lv.edges[j].to & ~kDeadEnd;
-        const std::uint32_t i = edge_index(u, lv.owner);
-        if (i == kNoList) continue;
-        EdgeList& lu = lists_[list_of_[u]];
-        if (lu.reach.empty()) lu.reach.assign(lu.edges.size(), Reach{});
-        lu.reach[i] = r;
+        const auto [lu, i] = edge_of(slot, j);
+        if (!lu) continue;
+        if (lu->reach.empty()) lu->reach.assign(lu->edges.size(), Reach{});
+        lu->reach[i] = boxes[p & ~kDone];
       }
     }
     // Dead ends (as flag_dead_ends marks them: the reverse edge is in v's
     // list by construction).
     for (const auto& [slot, j] : dead)
-      if (Edge* e = edge_of(slot, j)) e->to |= kDeadEnd;
+      if (const auto [lu, i] = edge_of(slot, j); lu) lu->edges[i].to |= kDeadEnd;
     reach_valid_ = true;
   }
 

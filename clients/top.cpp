@@ -50,9 +50,8 @@ int main(int argc, char** argv) {
                     s["speed"].get<double>() == 0 ? "fast" : s["speed"].dump().c_str(),
                     s["finished"].get<bool>() ? "FINISHED" : s["paused"].get<bool>() ? "PAUSED" : "running", s["steps"].get<unsigned long long>());
         std::printf("fleet %d:", s["drones"].get<int>());
-        static const char* phases[] = {"idle", "charging", "takeoff", "perceive", "cruise", "descend", "deliver", "climb", "land", "failed"};
-        for (int k = 0; k < 10; ++k)
-          if (s["drones_by_phase"][k].get<int>() > 0) std::printf("  %s %d", phases[k], s["drones_by_phase"][k].get<int>());
+        for (std::size_t k = 0; k < autodrone::dds::kPhaseNames.size(); ++k)
+          if (s["drones_by_phase"][k].get<int>() > 0) std::printf("  %s %d", autodrone::dds::kPhaseNames[k].data(), s["drones_by_phase"][k].get<int>());
         std::printf("\norders %d: pending %d  delivered %d  rejected %d   on time %.0f %%   %.1f deliveries/h\n", s["orders"].get<int>(),
                     s["pending"].get<int>(), s["delivered"].get<int>(), s["rejected"].get<int>(), 100 * s["on_time_rate"].get<double>(),
                     s["deliveries_per_hour"].get<double>());

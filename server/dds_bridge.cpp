@@ -32,8 +32,6 @@ dds::Writer<T> writer(const dds::Participant& p, const dds::Topic<T>& t) {
   return dds::Writer<T>(p, t, dds::qos_for(info(t.name().c_str())));
 }
 
-double finite_or(double v, double fallback) { return std::isfinite(v) ? v : fallback; }
-
 }  // namespace
 
 DdsBridge::DdsBridge(dds_domainid_t domain, const sim::World& world, double rate_hz)
@@ -209,14 +207,14 @@ void DdsBridge::publisher_loop() {
       snap = std::move(pending_);
     }
     try {
-      write_events_snapshot(snap->drones, snap->obstacles, snap->sim_time);
+      write_state_snapshot(snap->drones, snap->obstacles, snap->sim_time);
     } catch (const dds::Error&) {
       // A failed best-effort write loses one snapshot; the next one follows.
     }
   }
 }
 
-void DdsBridge::write_events_snapshot(const std::vector<sim::DroneView>& drones, const std::vector<sim::ObstacleView>& obstacles, double sim_time) {
+void DdsBridge::write_state_snapshot(const std::vector<sim::DroneView>& drones, const std::vector<sim::ObstacleView>& obstacles, double sim_time) {
   const double capacity = world_.scenario().drone.battery_wh;
   std::vector<geometry_msgs_msg_dds__Pose_> poses;
   poses.reserve(drones.size());
@@ -268,7 +266,7 @@ void DdsBridge::write_events_snapshot(const std::vector<sim::DroneView>& drones,
 }
 
 void DdsBridge::publish_status(const RunState& run) {
-  const sim::Metrics m = world_.metrics();
+  const sim::Counters m = world_.counters();  // O(1): the status goes out every wall second
   autodrone_msg_Status s{};
   s.sim_time = world_.time();
   s.steps = world_.steps();
@@ -325,10 +323,8 @@ std::vector<Request> DdsBridge::take_requests() {
     r.order.destination = Vec2(s.x, s.y);
     r.order.payload = s.payload_kg;
     r.order.priority = s.priority;
-    if (r.client_id.empty()) r.malformed = "client_id is empty";
-    else if (!std::isfinite(s.payload_kg)) r.malformed = "payload_kg is not a finite number";
-    else if (std::isnan(s.deadline_s) || std::isinf(s.deadline_s)) r.malformed = "deadline_s is not a finite number (use a negative value for none)";
-    if (s.deadline_s >= 0 && std::isfinite(s.deadline_s)) r.order.deadline = s.deadline_s;
+    // A negative deadline_s means none; anything else (NaN and infinities included) is a deadline for the world to judge.
+    if (!(s.deadline_s < 0) || std::isinf(s.deadline_s)) r.order.deadline = s.deadline_s;
     out.push_back(std::move(r));
   });
   command_reader_.take([&](const autodrone_msg_CommandRequest& s, const dds_sample_info_t&) {
@@ -339,8 +335,7 @@ std::vector<Request> DdsBridge::take_requests() {
     r.steps = s.steps;
     r.value = s.value;
     for (uint32_t i = 0; i < s.polygon._length; ++i) r.polygon.points.emplace_back(s.polygon._buffer[i].x, s.polygon._buffer[i].y);
-    r.polygon.height_m = finite_or(s.height_m, std::numeric_limits<double>::quiet_NaN());
-    if (r.client_id.empty()) r.malformed = "client_id is empty";
+    r.polygon.height_m = s.height_m;
     out.push_back(std::move(r));
   });
   return out;

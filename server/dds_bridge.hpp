@@ -28,7 +28,8 @@ struct RunState {
   bool finished = false;
 };
 
-/// A client's request after decoding: an order or a command.
+/// A client's request after decoding: an order or a command. Decoding checks
+/// nothing: the session checks commands, the world orders and areas.
 struct Request {
   std::string client_id;
   std::uint64_t request_id = 0;
@@ -38,7 +39,6 @@ struct Request {
   std::int64_t steps = 0;
   double value = 0;
   planner::Polygon polygon;
-  std::string malformed;       // set when the sample cannot be used; the reason
 };
 
 class DdsBridge {
@@ -76,7 +76,7 @@ class DdsBridge {
   void publisher_loop();
   void publish_plan(int drone, const sim::DronePlan& p);
   bool plan_changed(int drone, const sim::DronePlan& p) const;
-  void write_events_snapshot(const std::vector<sim::DroneView>& drones, const std::vector<sim::ObstacleView>& obstacles, double sim_time);
+  void write_state_snapshot(const std::vector<sim::DroneView>& drones, const std::vector<sim::ObstacleView>& obstacles, double sim_time);
 
   const sim::World& world_;
   double period_s_;

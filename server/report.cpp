@@ -1,9 +1,37 @@
 #include "report.hpp"
 
+#include <cstdio>
+#include <limits>
+
 namespace autodrone::server {
 
-nlohmann::json make_report(const sim::World& world, double wall_s, const std::vector<std::string>& failed) {
-  const sim::Metrics m = world.metrics();
+std::vector<std::string> judge(const sim::World& world, const sim::Metrics& m, const RunEnd& end) {
+  if (!end.interrupted.empty()) return {};
+  sim::RunFigures figures{end.wall_s > 0 ? m.sim_time / end.wall_s : 0.0, end.peak_memory_mb};
+  // The real-time factor is a condition on fast-time runs only: a paced run is as fast as it was asked to be.
+  if (end.paced) figures.real_time_factor = std::numeric_limits<double>::infinity();
+  return sim::check_expectations(world.scenario().expect, m, &figures);
+}
+
+std::string progress_line(const sim::Counters& c, double wall_s, bool paused) {
+  char line[200];
+  std::snprintf(line, sizeof line, "  t=%8.1f s  x%.1f%s  delivered %d/%d  rejected %d  collisions %d   ", c.sim_time, wall_s > 0 ? c.sim_time / wall_s : 0.0,
+                paused ? " (paused)" : "", c.delivered, c.orders, c.rejected, c.collisions);
+  return line;
+}
+
+std::string summary_line(const sim::World& world, const sim::Metrics& m, const RunEnd& end) {
+  char line[512];
+  std::snprintf(line, sizeof line,
+                "%s: sim %.1f s, wall %.2f s (x%.0f), delivered %d/%d, rejected %d, collisions %d, separation losses %d, planner p99 %.0f us%s%s%s",
+                world.scenario().name.c_str(), m.sim_time, end.wall_s, end.wall_s > 0 ? m.sim_time / end.wall_s : 0.0, m.delivered, m.orders, m.rejected,
+                m.collisions, m.separation_losses, m.planner_us_p99, end.interrupted.empty() ? "" : " (interrupted by ",
+                end.interrupted.c_str(), end.interrupted.empty() ? "" : ": expect not judged)");
+  return line;
+}
+
+nlohmann::json make_report(const sim::World& world, const sim::Metrics& m, const RunEnd& end, const std::vector<std::string>& failed) {
+  const double wall_s = end.wall_s;
   nlohmann::json orders = nlohmann::json::array();
   for (const sim::OrderMetrics& o : m.per_order) {
     nlohmann::json j{{"id", o.id}, {"delivered", o.delivered}, {"rejected", o.rejected}};
@@ -43,6 +71,9 @@ nlohmann::json make_report(const sim::World& world, double wall_s, const std::ve
       {"layer_choices", layers},
       {"planner", {{"calls", m.planner_calls}, {"us_p50", m.planner_us_p50}, {"us_p99", m.planner_us_p99}}},
       {"expect_failed", failed},
+      {"interrupted", end.interrupted.empty() ? nlohmann::json(nullptr) : nlohmann::json(end.interrupted)},
+      {"expect_judged", end.interrupted.empty()},
+      {"peak_memory_mb", end.peak_memory_mb},
       {"per_order", orders},
       {"journeys", journeys},
   };

@@ -42,7 +42,19 @@ if(AUTODRONE_BUILD_BENCH)
   set_tests_properties(bench.planner_smoke PROPERTIES LABELS bench TIMEOUT 600)
 endif()
 
-add_executable(sim_tests sim/scenario_test.cpp sim/world_test.cpp)
+# One test file per room of sim/src (MuJoCo style), beside the end-to-end tests through World.
+add_executable(sim_tests
+  sim/scenario_test.cpp
+  sim/world_test.cpp
+  sim/energy_test.cpp
+  sim/physics_test.cpp
+  sim/metrics_test.cpp
+  sim/perception_test.cpp
+  sim/fleet_test.cpp
+  sim/traffic_test.cpp
+  sim/pilot_test.cpp
+  sim/flight_test.cpp)
+target_include_directories(sim_tests PRIVATE ${PROJECT_SOURCE_DIR}/sim/src)
 target_link_libraries(sim_tests PRIVATE autodrone::sim GTest::gtest_main autodrone_warnings)
 target_compile_definitions(sim_tests PRIVATE AUTODRONE_MAPS_DIR="${PROJECT_SOURCE_DIR}/scenarios/maps")
 gtest_discover_tests(sim_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS sim)
@@ -73,6 +85,9 @@ add_test(NAME scenario.determinism COMMAND ${CMAKE_COMMAND} -DSERVER=$<TARGET_FI
          -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/determinism_test.cmake)
 set_tests_properties(scenario.determinism PROPERTIES LABELS "scenario;small" TIMEOUT 600)
 
+add_test(NAME cli.server_interrupted COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/interrupt_test.sh $<TARGET_FILE:autodrone-server>
+         ${CMAKE_CURRENT_BINARY_DIR}/interrupt)
+set_tests_properties(cli.server_interrupted PROPERTIES LABELS small TIMEOUT 60)
 add_test(NAME cli.server_bad_inputs COMMAND ${CMAKE_COMMAND} -DSERVER=$<TARGET_FILE:autodrone-server>
          -DWORK=${CMAKE_CURRENT_BINARY_DIR}/server-cli -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/server_cli_test.cmake)
 

@@ -6,9 +6,9 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-PACKAGES=(cmake ninja-build g++ pkg-config libeigen3-dev libbox2d-dev cyclonedds-dev cyclonedds-tools
-          libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libspdlog-dev libgtest-dev libgmock-dev libbenchmark-dev
-          libstb-dev libpolyclipping-dev)
+# What the build uses, and nothing else (CMakeLists.txt finds each).
+PACKAGES=(cmake ninja-build g++ libeigen3-dev libbox2d-dev cyclonedds-dev cyclonedds-tools
+          libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libgtest-dev libstb-dev)
 
 install_missing() {
   local missing=()

@@ -84,7 +84,6 @@ FIELDS(nav_msgs_msg_dds__OccupancyGrid_) { v("header", s.header); v("info", s.in
 FIELDS(rosgraph_msgs_msg_dds__Clock_) { v("clock", s.clock); }
 #undef FIELDS
 
-const char* const kPhaseNames[] = {"idle", "charging", "takeoff", "perceive", "cruise", "descend", "deliver", "climb", "land", "failed"};
 
 json number(double d) {
   // JSON has no NaN or infinity: they print as null (and parse back as NaN).
@@ -101,7 +100,7 @@ struct Printer {
     if constexpr (std::is_same_v<F, char*>) return f ? json(f) : json("");
     else if constexpr (std::is_same_v<F, bool>) return json(f);
     else if constexpr (std::is_same_v<F, autodrone_msg_Phase>)
-      return json(static_cast<unsigned>(f) < 10 ? kPhaseNames[f] : "unknown");
+      return json(static_cast<unsigned>(f) < kPhaseNames.size() ? std::string(kPhaseNames[f]) : std::string("unknown"));
     else if constexpr (std::is_floating_point_v<F>) return number(static_cast<double>(f));
     else if constexpr (std::is_integral_v<F>) return json(f);
     else if constexpr (std::is_array_v<F>) {
@@ -142,7 +141,7 @@ struct Parser {
       f = j.get<bool>();
     } else if constexpr (std::is_same_v<F, autodrone_msg_Phase>) {
       if (!j.is_string()) fail("expected a phase name");
-      for (unsigned k = 0; k < 10; ++k)
+      for (unsigned k = 0; k < kPhaseNames.size(); ++k)
         if (j.get_ref<const std::string&>() == kPhaseNames[k]) { f = static_cast<autodrone_msg_Phase>(k); return; }
       fail("unknown phase");
     } else if constexpr (std::is_floating_point_v<F>) {
@@ -245,7 +244,5 @@ Qos qos_for(const TopicInfo& t) {
   }
   return Qos::reliable(1);
 }
-
-const char* phase_name(autodrone_msg_Phase p) { return static_cast<unsigned>(p) < 10 ? kPhaseNames[p] : "unknown"; }
 
 }  // namespace autodrone::dds

@@ -100,8 +100,10 @@ PlanResult Planner::plan(const Vec2& from, const Vec2& to) {
     }
     return true;
   };
-  if (!check(from, "start") || !check(to, "destination")) {
+  const bool start_ok = check(from, "start");
+  if (!start_ok || !check(to, "destination")) {
     out.status = Status::invalid_endpoint;
+    out.bad_endpoint = start_ok ? Endpoint::destination : Endpoint::start;
     out.query_us = detail::elapsed_us(t0);
     return out;
   }

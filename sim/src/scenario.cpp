@@ -131,28 +131,10 @@ OrderDef read_order(const Field& f, const planner::Grid& map) {
   return o;
 }
 
-}  // namespace
+// One reader per top-level key; each fills its part of the scenario and
+// reports errors as "file:line:column: field: reason".
 
-ScenarioDef parse_scenario(const std::string& text, const std::string& source, const std::filesystem::path& base_dir) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(text);
-  } catch (const YAML::ParserException& e) {
-    std::ostringstream os;
-    os << source << ":" << e.mark.line + 1 << ":" << e.mark.column + 1 << ": " << e.msg;
-    throw ScenarioError(os.str());
-  }
-  const Field top{root, "", &source};
-  top.expect_map({"name", "seed", "step_hz", "end_time", "world", "map", "bases", "drone", "perception", "layers", "layer_choice",
-                  "clearance", "memory", "orders", "order_stream", "moving_obstacles", "events", "expect"});
-  ScenarioDef s;
-  s.source = source;
-  s.name = top.has("name") ? top["name"].text() : std::filesystem::path(source).stem().string();
-  s.seed = top.has("seed") ? static_cast<std::uint64_t>(top["seed"].integer(0, 2147483647)) : 1;
-  s.step_hz = top.number_or("step_hz", 50, 1, 1000);
-  s.end_time = top.number_or("end_time", 3600, 1, 1e7);
-
-  // The map.
+void read_map(const Field& top, ScenarioDef& s, const std::string& source, const std::filesystem::path& base_dir) {
   if (!top.has("world")) top.fail("needs world: {width, height, cell}");
   const Field world = top["world"];
   world.expect_map({"width", "height", "cell"});
@@ -193,12 +175,14 @@ ScenarioDef parse_scenario(const std::string& text, const std::string& source, c
     polys.expect_seq();
     for (std::size_t i = 0; i < polys.size(); ++i) s.map.add_polygon(read_polygon(polys.at(i)));
   }
+}
 
-  // The fleet.
+void read_bases(const Field& top, ScenarioDef& s) {
   if (!top.has("bases")) top.fail("needs bases: [{name, position, drones}]");
   const Field bases = top["bases"];
   bases.expect_seq();
   if (bases.size() == 0) bases.fail("needs at least one base");
+  const double cell = s.map.cell_size();
   for (std::size_t i = 0; i < bases.size(); ++i) {
     const Field b = bases.at(i);
     b.expect_map({"name", "position", "drones", "chargers"});
@@ -214,160 +198,198 @@ ScenarioDef parse_scenario(const std::string& text, const std::string& source, c
     base.chargers = b.has("chargers") ? b["chargers"].integer(0, 100000) : base.drones;
     s.bases.push_back(base);
   }
-  if (top.has("drone")) {
-    const Field d = top["drone"];
-    d.expect_map({"cruise_speed", "acceleration", "climb_rate", "descent_rate", "yaw_rate", "radius", "empty_mass", "max_payload",
-                  "battery_wh", "reserve", "charge_w"});
-    DroneDef& dd = s.drone;
-    dd.cruise_speed = d.number_or("cruise_speed", dd.cruise_speed, 0.1, 100);
-    dd.acceleration = d.number_or("acceleration", dd.acceleration, 0.1, 100);
-    dd.climb_rate = d.number_or("climb_rate", dd.climb_rate, 0.1, 50);
-    dd.descent_rate = d.number_or("descent_rate", dd.descent_rate, 0.1, 50);
-    dd.yaw_rate = d.number_or("yaw_rate", dd.yaw_rate, 1, 3600);
-    dd.radius = d.number_or("radius", dd.radius, 0.05, 10);
-    dd.empty_mass = d.number_or("empty_mass", dd.empty_mass, 0.1, 1000);
-    dd.max_payload = d.number_or("max_payload", dd.max_payload, 0.0, 1000);
-    dd.battery_wh = d.number_or("battery_wh", dd.battery_wh, 1, 1e6);
-    dd.reserve = d.number_or("reserve", dd.reserve, 0.0, 0.9);
-    dd.charge_w = d.number_or("charge_w", dd.charge_w, 1, 1e6);
+}
+
+void read_drone(const Field& d, DroneDef& dd) {
+  d.expect_map({"cruise_speed", "acceleration", "climb_rate", "descent_rate", "yaw_rate", "radius", "empty_mass", "max_payload",
+                "battery_wh", "reserve", "charge_w"});
+  dd.cruise_speed = d.number_or("cruise_speed", dd.cruise_speed, 0.1, 100);
+  dd.acceleration = d.number_or("acceleration", dd.acceleration, 0.1, 100);
+  dd.climb_rate = d.number_or("climb_rate", dd.climb_rate, 0.1, 50);
+  dd.descent_rate = d.number_or("descent_rate", dd.descent_rate, 0.1, 50);
+  dd.yaw_rate = d.number_or("yaw_rate", dd.yaw_rate, 1, 3600);
+  dd.radius = d.number_or("radius", dd.radius, 0.05, 10);
+  dd.empty_mass = d.number_or("empty_mass", dd.empty_mass, 0.1, 1000);
+  dd.max_payload = d.number_or("max_payload", dd.max_payload, 0.0, 1000);
+  dd.battery_wh = d.number_or("battery_wh", dd.battery_wh, 1, 1e6);
+  dd.reserve = d.number_or("reserve", dd.reserve, 0.0, 0.9);
+  dd.charge_w = d.number_or("charge_w", dd.charge_w, 1, 1e6);
+}
+
+void read_perception(const Field& p, ScenarioDef& s) {
+  const double cell = s.map.cell_size();
+  p.expect_map({"radius", "time", "cell"});
+  s.perception_radius = p.number_or("radius", s.perception_radius, 2 * cell, 1e6);
+  s.perception_time = p.number_or("time", s.perception_time, 0.0, 3600);
+  if (p.has("cell")) {
+    s.perception_cell = p["cell"].number(1e-3, cell);
+    const double k = cell / s.perception_cell;
+    if (std::abs(k - std::round(k)) > 1e-9) p["cell"].fail("must divide the map's cell size evenly");
   }
-  if (top.has("perception")) {
-    const Field p = top["perception"];
-    p.expect_map({"radius", "time", "cell"});
-    s.perception_radius = p.number_or("radius", s.perception_radius, 2 * cell, 1e6);
-    s.perception_time = p.number_or("time", s.perception_time, 0.0, 3600);
-    if (p.has("cell")) {
-      s.perception_cell = p["cell"].number(1e-3, cell);
-      const double k = cell / s.perception_cell;
-      if (std::abs(k - std::round(k)) > 1e-9) p["cell"].fail("must divide the map's cell size evenly");
+}
+
+std::vector<double> read_layers(const Field& l) {
+  l.expect_seq();
+  if (l.size() == 0 || l.size() > 8) l.fail("needs 1 to 8 altitudes");
+  std::vector<double> layers;
+  for (std::size_t i = 0; i < l.size(); ++i) {
+    layers.push_back(l.at(i).number(1, 10000));
+    if (i > 0 && layers[i] <= layers[i - 1]) l.at(i).fail("altitudes must increase");
+  }
+  return layers;
+}
+
+bool read_layer_choice(const Field& f) {
+  const std::string c = f.text();
+  if (c != "fewest_cells" && c != "shortest") f.fail("expected fewest_cells or shortest");
+  return c == "fewest_cells";
+}
+
+bool read_memory(const Field& f) {
+  const std::string m = f.text();
+  if (m != "drone" && m != "fleet") f.fail("expected drone or fleet");
+  return m == "fleet";
+}
+
+// Order ids are unique across orders: and events' add_order.
+using OrderIds = std::set<std::string>;
+OrderDef unique(const Field& f, OrderDef o, OrderIds& ids) {
+  if (!ids.insert(o.id).second) f.fail("duplicate order id '" + o.id + "'");
+  return o;
+}
+
+void read_orders(const Field& orders, ScenarioDef& s, OrderIds& ids) {
+  orders.expect_seq();
+  for (std::size_t i = 0; i < orders.size(); ++i) s.orders.push_back(unique(orders.at(i), read_order(orders.at(i), s.map), ids));
+}
+
+OrderStreamDef read_order_stream(const Field& g) {
+  g.expect_map({"count", "rate_per_hour", "start", "payload", "deadline_after"});
+  OrderStreamDef o;
+  o.count = g.has("count") ? g["count"].integer(0, 10000000) : 0;
+  o.rate_per_hour = g.number_or("rate_per_hour", 60, 1e-3, 1e9);
+  o.start = g.number_or("start", 0, 0);
+  if (g.has("payload")) {
+    const Field p = g["payload"];
+    if (!p.node.IsSequence() || p.size() != 2) p.fail("expected [min, max] in kg");
+    o.payload_min = p.at(0).number(0, 1000);
+    o.payload_max = p.at(1).number(o.payload_min, 1000);
+  }
+  if (g.has("deadline_after")) o.deadline_after = g["deadline_after"].number(1);
+  return o;
+}
+
+void read_moving_obstacles(const Field& mo, ScenarioDef& s) {
+  mo.expect_seq();
+  for (std::size_t i = 0; i < mo.size(); ++i) {
+    const Field f = mo.at(i);
+    f.expect_map({"name", "size", "height", "route", "speed", "loop"});
+    MovingObstacleDef m;
+    m.name = f.has("name") ? f["name"].text() : "moving" + std::to_string(i);
+    if (f.has("size")) {
+      const Vec2 sz = f["size"].point();
+      if (sz.x() <= 0 || sz.y() <= 0) f["size"].fail("must be positive");
+      m.width = sz.x();
+      m.depth = sz.y();
     }
-  }
-  if (top.has("layers")) {
-    const Field l = top["layers"];
-    l.expect_seq();
-    if (l.size() == 0 || l.size() > 8) l.fail("needs 1 to 8 altitudes");
-    s.layers.clear();
-    for (std::size_t i = 0; i < l.size(); ++i) {
-      s.layers.push_back(l.at(i).number(1, 10000));
-      if (i > 0 && s.layers[i] <= s.layers[i - 1]) l.at(i).fail("altitudes must increase");
+    m.height = f.number_or("height", 1e9, 0.0);
+    const Field r = f["route"];
+    if (!r.node) f.fail("needs route: [[x, y], ...] with at least 2 points");
+    r.expect_seq();
+    if (r.size() < 2) r.fail("needs at least 2 points");
+    for (std::size_t k = 0; k < r.size(); ++k) {
+      m.route.push_back(r.at(k).point());
+      check_inside(r.at(k), m.route.back(), s.map);
     }
+    m.speed = f.number_or("speed", 1.0, 0.0, 1000);
+    if (m.speed > 0.2 * s.drone.cruise_speed)
+      f["speed"].fail("a slowly moving obstacle may move at most a fifth of the drones' cruise speed");
+    m.loop = f.has("loop") && f["loop"].boolean();
+    s.moving.push_back(m);
   }
-  if (top.has("layer_choice")) {
-    const std::string c = top["layer_choice"].text();
-    if (c != "fewest_cells" && c != "shortest") top["layer_choice"].fail("expected fewest_cells or shortest");
-    s.layer_by_fewest_cells = c == "fewest_cells";
+}
+
+void read_events(const Field& ev, ScenarioDef& s, OrderIds& ids) {
+  ev.expect_seq();
+  for (std::size_t i = 0; i < ev.size(); ++i) {
+    const Field f = ev.at(i);
+    f.expect_map({"time", "add_obstacle", "remove_obstacle", "add_order", "fail_drone", "close_base", "open_base"});
+    TimedEventDef e;
+    if (!f.has("time")) f.fail("needs time (s)");
+    e.time = f["time"].number(0);
+    int kinds = 0;
+    if (f.has("add_obstacle")) { e.kind = TimedEventKind::add_obstacle; e.polygon = read_polygon(f["add_obstacle"]); ++kinds; }
+    if (f.has("remove_obstacle")) { e.kind = TimedEventKind::remove_obstacle; e.polygon = read_polygon(f["remove_obstacle"]); ++kinds; }
+    if (f.has("add_order")) { e.kind = TimedEventKind::add_order; e.order = unique(f["add_order"], read_order(f["add_order"], s.map), ids); ++kinds; }
+    if (f.has("fail_drone")) { e.kind = TimedEventKind::fail_drone; e.drone = f["fail_drone"].integer(0, 10000000); ++kinds; }
+    for (const char* key : {"close_base", "open_base"}) {
+      if (!f.has(key)) continue;
+      e.kind = std::string(key) == "close_base" ? TimedEventKind::close_base : TimedEventKind::open_base;
+      const std::string name = f[key].text();
+      e.base = -1;
+      for (std::size_t b = 0; b < s.bases.size(); ++b)
+        if (s.bases[b].name == name) e.base = static_cast<int>(b);
+      if (e.base < 0) f[key].fail("no base is named '" + name + "'");
+      ++kinds;
+    }
+    if (kinds != 1) f.fail("needs exactly one of add_obstacle, remove_obstacle, add_order, fail_drone, close_base, open_base");
+    s.events.push_back(e);
   }
+}
+
+ExpectDef read_expect(const Field& x) {
+  x.expect_map({"all_delivered", "max_collisions", "max_separation_losses", "max_failures", "min_on_time_rate", "max_greedy_ratio", "min_delivered",
+                "all_settled", "min_real_time_factor", "max_memory_mb"});
+  ExpectDef e;
+  e.all_delivered = x.has("all_delivered") && x["all_delivered"].boolean();
+  if (x.has("max_collisions")) e.max_collisions = x["max_collisions"].integer(0, 1 << 30);
+  if (x.has("max_separation_losses")) e.max_separation_losses = x["max_separation_losses"].integer(0, 1 << 30);
+  if (x.has("max_failures")) e.max_failures = x["max_failures"].integer(0, 1 << 30);
+  if (x.has("min_on_time_rate")) e.min_on_time_rate = x["min_on_time_rate"].number(0, 1);
+  if (x.has("max_greedy_ratio")) e.max_greedy_ratio = x["max_greedy_ratio"].number(1);
+  if (x.has("min_delivered")) e.min_delivered = x["min_delivered"].integer(0, 1 << 30);
+  e.all_settled = x.has("all_settled") && x["all_settled"].boolean();
+  if (x.has("min_real_time_factor")) e.min_real_time_factor = x["min_real_time_factor"].number(0);
+  if (x.has("max_memory_mb")) e.max_memory_mb = x["max_memory_mb"].number(1);
+  return e;
+}
+
+}  // namespace
+
+ScenarioDef parse_scenario(const std::string& text, const std::string& source, const std::filesystem::path& base_dir) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::ParserException& e) {
+    std::ostringstream os;
+    os << source << ":" << e.mark.line + 1 << ":" << e.mark.column + 1 << ": " << e.msg;
+    throw ScenarioError(os.str());
+  }
+  const Field top{root, "", &source};
+  top.expect_map({"name", "seed", "step_hz", "end_time", "world", "map", "bases", "drone", "perception", "layers", "layer_choice",
+                  "clearance", "memory", "orders", "order_stream", "moving_obstacles", "events", "expect"});
+  ScenarioDef s;
+  s.source = source;
+  // The scalars, then the sections in the order they depend on each other
+  // (the map before anything placed on it, the drone before the movers' speed).
+  s.name = top.has("name") ? top["name"].text() : std::filesystem::path(source).stem().string();
+  s.seed = top.has("seed") ? static_cast<std::uint64_t>(top["seed"].integer(0, 2147483647)) : 1;
+  s.step_hz = top.number_or("step_hz", 50, 1, 1000);
+  s.end_time = top.number_or("end_time", 3600, 1, 1e7);
+  read_map(top, s, source, base_dir);
+  read_bases(top, s);
+  if (top.has("drone")) read_drone(top["drone"], s.drone);
+  if (top.has("perception")) read_perception(top["perception"], s);
+  if (top.has("layers")) s.layers = read_layers(top["layers"]);
+  if (top.has("layer_choice")) s.layer_by_fewest_cells = read_layer_choice(top["layer_choice"]);
   s.clearance = top.number_or("clearance", s.clearance, 0.0, 100);
-  if (top.has("memory")) {
-    const std::string m = top["memory"].text();
-    if (m != "drone" && m != "fleet") top["memory"].fail("expected drone or fleet");
-    s.fleet_memory = m == "fleet";
-  }
-
-  // Orders.
-  std::set<std::string> ids;
-  auto add_order = [&](const Field& f, OrderDef o) {
-    if (!ids.insert(o.id).second) f.fail("duplicate order id '" + o.id + "'");
-    return o;
-  };
-  if (top.has("orders")) {
-    const Field orders = top["orders"];
-    orders.expect_seq();
-    for (std::size_t i = 0; i < orders.size(); ++i) s.orders.push_back(add_order(orders.at(i), read_order(orders.at(i), s.map)));
-  }
-  if (top.has("order_stream")) {
-    const Field g = top["order_stream"];
-    g.expect_map({"count", "rate_per_hour", "start", "payload", "deadline_after"});
-    s.order_stream.count = g.has("count") ? g["count"].integer(0, 10000000) : 0;
-    s.order_stream.rate_per_hour = g.number_or("rate_per_hour", 60, 1e-3, 1e9);
-    s.order_stream.start = g.number_or("start", 0, 0);
-    if (g.has("payload")) {
-      const Field p = g["payload"];
-      if (!p.node.IsSequence() || p.size() != 2) p.fail("expected [min, max] in kg");
-      s.order_stream.payload_min = p.at(0).number(0, 1000);
-      s.order_stream.payload_max = p.at(1).number(s.order_stream.payload_min, 1000);
-    }
-    if (g.has("deadline_after")) s.order_stream.deadline_after = g["deadline_after"].number(1);
-  }
-
-  // Moving obstacles.
-  if (top.has("moving_obstacles")) {
-    const Field mo = top["moving_obstacles"];
-    mo.expect_seq();
-    for (std::size_t i = 0; i < mo.size(); ++i) {
-      const Field f = mo.at(i);
-      f.expect_map({"name", "size", "height", "route", "speed", "loop"});
-      MovingObstacleDef m;
-      m.name = f.has("name") ? f["name"].text() : "moving" + std::to_string(i);
-      if (f.has("size")) {
-        const Vec2 sz = f["size"].point();
-        if (sz.x() <= 0 || sz.y() <= 0) f["size"].fail("must be positive");
-        m.width = sz.x();
-        m.depth = sz.y();
-      }
-      m.height = f.number_or("height", 1e9, 0.0);
-      const Field r = f["route"];
-      if (!r.node) f.fail("needs route: [[x, y], ...] with at least 2 points");
-      r.expect_seq();
-      if (r.size() < 2) r.fail("needs at least 2 points");
-      for (std::size_t k = 0; k < r.size(); ++k) {
-        m.route.push_back(r.at(k).point());
-        check_inside(r.at(k), m.route.back(), s.map);
-      }
-      m.speed = f.number_or("speed", 1.0, 0.0, 1000);
-      if (m.speed > 0.2 * s.drone.cruise_speed)
-        f["speed"].fail("a slowly moving obstacle may move at most a fifth of the drones' cruise speed");
-      m.loop = f.has("loop") && f["loop"].boolean();
-      s.moving.push_back(m);
-    }
-  }
-
-  // Timed events.
-  if (top.has("events")) {
-    const Field ev = top["events"];
-    ev.expect_seq();
-    for (std::size_t i = 0; i < ev.size(); ++i) {
-      const Field f = ev.at(i);
-      f.expect_map({"time", "add_obstacle", "remove_obstacle", "add_order", "fail_drone", "close_base", "open_base"});
-      TimedEventDef e;
-      if (!f.has("time")) f.fail("needs time (s)");
-      e.time = f["time"].number(0);
-      int kinds = 0;
-      if (f.has("add_obstacle")) { e.kind = TimedEventKind::add_obstacle; e.polygon = read_polygon(f["add_obstacle"]); ++kinds; }
-      if (f.has("remove_obstacle")) { e.kind = TimedEventKind::remove_obstacle; e.polygon = read_polygon(f["remove_obstacle"]); ++kinds; }
-      if (f.has("add_order")) { e.kind = TimedEventKind::add_order; e.order = add_order(f["add_order"], read_order(f["add_order"], s.map)); ++kinds; }
-      if (f.has("fail_drone")) { e.kind = TimedEventKind::fail_drone; e.drone = f["fail_drone"].integer(0, 10000000); ++kinds; }
-      for (const char* key : {"close_base", "open_base"}) {
-        if (!f.has(key)) continue;
-        e.kind = std::string(key) == "close_base" ? TimedEventKind::close_base : TimedEventKind::open_base;
-        const std::string name = f[key].text();
-        e.base = -1;
-        for (std::size_t b = 0; b < s.bases.size(); ++b)
-          if (s.bases[b].name == name) e.base = static_cast<int>(b);
-        if (e.base < 0) f[key].fail("no base is named '" + name + "'");
-        ++kinds;
-      }
-      if (kinds != 1) f.fail("needs exactly one of add_obstacle, remove_obstacle, add_order, fail_drone, close_base, open_base");
-      s.events.push_back(e);
-    }
-  }
-
-  if (top.has("expect")) {
-    const Field x = top["expect"];
-    x.expect_map({"all_delivered", "max_collisions", "max_separation_losses", "max_failures", "min_on_time_rate", "max_greedy_ratio", "min_delivered",
-                  "all_settled", "min_real_time_factor", "max_memory_mb"});
-    ExpectDef& e = s.expect;
-    e.all_delivered = x.has("all_delivered") && x["all_delivered"].boolean();
-    if (x.has("max_collisions")) e.max_collisions = x["max_collisions"].integer(0, 1 << 30);
-    if (x.has("max_separation_losses")) e.max_separation_losses = x["max_separation_losses"].integer(0, 1 << 30);
-    if (x.has("max_failures")) e.max_failures = x["max_failures"].integer(0, 1 << 30);
-    if (x.has("min_on_time_rate")) e.min_on_time_rate = x["min_on_time_rate"].number(0, 1);
-    if (x.has("max_greedy_ratio")) e.max_greedy_ratio = x["max_greedy_ratio"].number(1);
-    if (x.has("min_delivered")) e.min_delivered = x["min_delivered"].integer(0, 1 << 30);
-    e.all_settled = x.has("all_settled") && x["all_settled"].boolean();
-    if (x.has("min_real_time_factor")) e.min_real_time_factor = x["min_real_time_factor"].number(0);
-    if (x.has("max_memory_mb")) e.max_memory_mb = x["max_memory_mb"].number(1);
-  }
+  if (top.has("memory")) s.fleet_memory = read_memory(top["memory"]);
+  OrderIds ids;
+  if (top.has("orders")) read_orders(top["orders"], s, ids);
+  if (top.has("order_stream")) s.order_stream = read_order_stream(top["order_stream"]);
+  if (top.has("moving_obstacles")) read_moving_obstacles(top["moving_obstacles"], s);
+  if (top.has("events")) read_events(top["events"], s, ids);
+  if (top.has("expect")) s.expect = read_expect(top["expect"]);
   return s;
 }
 

@@ -25,7 +25,7 @@ rejects "not a finite point"        order --to nan,20
 rejects "not a finite point"        order --to inf,20
 rejects "payload must be >= 0"      order --to 30,30 --payload -1
 rejects "exceeds the drones"        order --to 30,30 --payload 50
-rejects "payload_kg is not a finite" order --to 30,30 --payload nan
+rejects "payload is not a finite" order --to 30,30 --payload nan
 rejects "duplicate order id"        order --to 30,30 --id good
 rejects "unknown command 'jump'"    ctl jump
 rejects "steps must be"             ctl step 0

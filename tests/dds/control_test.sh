@@ -32,9 +32,10 @@ sleep 2
 rtf=$(status_field real_time_factor)
 awk -v r="$rtf" 'BEGIN { exit !(r > 1.5 && r < 2.5) }' || fail "at speed 2 the real-time factor is $rtf"
 ctl stop >/dev/null || fail "stop rejected"
-wait "$SERVER" || true
+rc=0; wait "$SERVER" || rc=$?
 server_alive && fail "server still running after stop"
-grep -q "stopped by a client" "$WORK/server.out" || fail "server did not report the stop"
+[ $rc -eq 0 ] || fail "server exit code $rc after a stop command (expected 0): $(cat "$WORK/server.out")"
+grep -q "interrupted by a stop command: expect not judged" "$WORK/server.out" || fail "server did not report the stop: $(cat "$WORK/server.out")"
 # --paused: nothing steps until a resume.
 start_server --paused --speed 10
 sleep 1

@@ -27,9 +27,12 @@ PIDS+=($!)
 sleep 1
 kill -TERM "$SERVER"
 rc=0; wait "$SERVER" || rc=$?
-[ $rc -le 1 ] || fail "server exit code $rc after SIGTERM: $(cat "$WORK/server.out")"
-grep -q interrupted "$WORK/server.out" || fail "server did not report the interruption"
+# Interrupted before the scenario's end: expect is not judged, and it says so.
+[ $rc -eq 0 ] || fail "server exit code $rc after SIGTERM (expected 0): $(cat "$WORK/server.out")"
+grep -q "interrupted by a signal: expect not judged" "$WORK/server.out" || fail "server did not report the interruption: $(cat "$WORK/server.out")"
 [ -s "$WORK/report.json" ] || fail "no report written"
 grep -q '"orders"' "$WORK/report.json" || fail "report incomplete"
+grep -q '"interrupted": "a signal"' "$WORK/report.json" || fail "the report does not say it was interrupted"
+grep -q '"expect_judged": false' "$WORK/report.json" || fail "the report judged an interrupted run"
 wait_until 5 grep -q '"finished":true' "$WORK/status.jsonl" || fail "no final Status with finished=true"
 echo PASS

@@ -198,10 +198,13 @@ TEST(PlannerErrors, EndpointsOutsideOrInsideObstaclesHaveReasons) {
   ap::Planner planner(grid);
   ap::PlanResult r = planner.plan({1.5, 1.5}, {0, 0});
   EXPECT_EQ(r.status, ap::Status::invalid_endpoint);
+  EXPECT_EQ(r.bad_endpoint, ap::Endpoint::start);
   EXPECT_NE(r.reason.find("inside an obstacle"), std::string::npos) << r.reason;
   r = planner.plan({0, 0}, {3.5, 0});
   EXPECT_EQ(r.status, ap::Status::invalid_endpoint);
+  EXPECT_EQ(r.bad_endpoint, ap::Endpoint::destination);
   EXPECT_NE(r.reason.find("outside the map"), std::string::npos) << r.reason;
+  EXPECT_EQ(planner.plan({0, 0}, {2.5, 2.5}).bad_endpoint, ap::Endpoint::none);
   r = planner.plan({0, 0}, {NAN, 0});
   EXPECT_EQ(r.status, ap::Status::invalid_endpoint);
   EXPECT_NE(r.reason.find("not a finite"), std::string::npos) << r.reason;

@@ -9,6 +9,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <array>
 #include <span>
 #include <string_view>
 
@@ -62,7 +63,11 @@ nlohmann::json to_json(const T& sample);
 template <class T>
 void from_json(const nlohmann::json& j, T& sample);
 
-/// Name of a Phase ("idle", "cruise", ...), as the simulation spells it.
-const char* phase_name(autodrone_msg_Phase p);
+/// The names of the IDL's Phase values ("idle", "cruise", ...), indexed by
+/// value, as the simulation spells them: the server checks this list, the
+/// enum's values and Status.drones_by_phase against the simulation's phase
+/// list at compile time (server/phase_check.cpp).
+inline constexpr std::array<std::string_view, 10> kPhaseNames{"idle", "charging", "takeoff", "perceive", "cruise",
+                                                              "descend", "deliver", "climb", "land", "failed"};
 
 }  // namespace autodrone::dds

@@ -33,6 +33,10 @@ enum class Status {
   invalid_endpoint,  ///< an endpoint lies inside an obstacle or outside the map (see reason)
 };
 
+/// Which endpoint a query refused (Status::invalid_endpoint), so that callers
+/// branch on it rather than on the reason's words.
+enum class Endpoint { none, start, destination };
+
 /// Name of a status as used in JSON ("found", "unreachable", "invalid_endpoint").
 const char* to_string(Status s);
 /// Name of a method ("paper", "fast").
@@ -50,6 +54,7 @@ struct PlannerDef {
 struct PlanResult {
   Status status = Status::unreachable;
   std::string reason;             ///< why, for anything but found
+  Endpoint bad_endpoint = Endpoint::none;  ///< the refused endpoint, for invalid_endpoint
   double length = 0.0;            ///< path length, metres (0 unless found)
   std::vector<Vec2> waypoints;    ///< S, the deflection points, D (metres)
   std::vector<double> headings_deg;  ///< heading of each leg (waypoints.size() - 1 of them)

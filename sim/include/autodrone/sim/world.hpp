@@ -5,6 +5,7 @@
 // world and read the step's events afterwards (Box2D v3 style); orders may be
 // submitted between steps. No Box2D type appears here.
 
+#include "autodrone/sim/phase.hpp"
 #include "autodrone/sim/scenario.hpp"
 
 #include <cstdint>
@@ -16,14 +17,18 @@
 
 namespace autodrone::sim {
 
-enum class Phase { idle, charging, takeoff, perceive, cruise, descend, deliver, climb, land, failed };
-const char* to_string(Phase p);
+// X(name): every kind of event, the one list of their names.
+#define AUTODRONE_SIM_EVENT_TYPES(X)                                                                                        \
+  X(order_released) X(order_assigned) X(order_rejected) X(takeoff) X(stop_reached) X(replanned) X(altitude_changed) X(delivered) \
+  X(returned) X(charged) X(separation_lost) X(collision) X(failure) X(obstacle_added) X(obstacle_removed) X(phase_changed)   \
+  X(base_closed) X(base_opened)
 
 enum class EventType {
-  order_released, order_assigned, order_rejected, takeoff, stop_reached, replanned, altitude_changed,
-  delivered, returned, charged, separation_lost, collision, failure, obstacle_added, obstacle_removed, phase_changed,
-  base_closed, base_opened
+#define AUTODRONE_SIM_EVENT_ENUM(name) name,
+  AUTODRONE_SIM_EVENT_TYPES(AUTODRONE_SIM_EVENT_ENUM)
+#undef AUTODRONE_SIM_EVENT_ENUM
 };
+/// The event type's name as the event log spells it ("delivered", ...); "?" outside the list.
 const char* to_string(EventType t);
 
 /// One simulation event. Times in seconds of simulated time.
@@ -111,12 +116,28 @@ struct Metrics {
   double utilisation = 0;      ///< fraction of drone time spent away from idle and charging
   double on_time_rate = 1;
   double greedy_ratio_mean = 0, greedy_ratio_max = 0;
-  std::map<std::string, int> replans_by_reason;
-  std::vector<int> layer_choices;  ///< legs planned on each layer (scenario order), as chosen at the stops  ///< "to stop", "to goal", "moving obstacle ahead", ...
+  std::map<std::string, int> replans_by_reason;  ///< "to stop", "to goal", "moving obstacle ahead", ...
+  std::vector<int> layer_choices;  ///< legs planned on each layer (scenario order), as chosen at the stops
   std::uint64_t planner_calls = 0;
   double planner_us_p50 = 0, planner_us_p99 = 0;  ///< wall-clock; not part of the event log
   std::vector<OrderMetrics> per_order;
   std::vector<JourneyMetrics> journeys;  ///< every completed journey, in completion order
+};
+
+/// The run's counters, kept as it goes: reading them costs O(1), whatever the
+/// fleet or the order book (the status topic and the progress line read
+/// these; Metrics is the final report's full copy).
+struct Counters {
+  double sim_time = 0;        ///< s
+  std::uint64_t steps = 0;
+  int orders = 0;             ///< released so far
+  int delivered = 0, rejected = 0, pending = 0;
+  int delivered_on_time = 0;
+  int collisions = 0, separation_losses = 0, failures = 0, injected_failures = 0;
+  double on_time_rate = 1;    ///< of the delivered orders
+  double deliveries_per_hour = 0;
+  std::uint64_t planner_calls = 0;
+  double planner_us_p99 = 0;  ///< from a log-spaced histogram: within 2 % of the exact figure; wall-clock
 };
 
 /// Outcome of submitting an order.
@@ -137,7 +158,10 @@ class World {
   void step();
   /// Events of the last step, in a stable order.
   std::span<const Event> step_events() const;
-  /// Submits an order between steps; checked as the dispatcher would.
+  /// Submits an order between steps. Every check of an order lives here (the
+  /// dispatcher trusts what was accepted): a finite destination on the map,
+  /// clear of obstacles and reachable from a base in range; a finite payload in
+  /// [0, max_payload] kg; a finite deadline if any; an id not used before.
   SubmitResult submit(const OrderDef& order);
 
   double time() const;          ///< simulated seconds
@@ -154,12 +178,17 @@ class World {
   /// Increments whenever the static map changes.
   std::uint64_t map_version() const;
   /// Between steps: blocks (add) or frees every cell under the polygon's convex
-  /// hull, with height area.height_m (m, > 0 when adding); `by` names who asked
-  /// (it appears in the event's detail). Rejected if a point is not finite or
-  /// the polygon covers no cell.
+  /// hull, with height area.height_m (m, finite and > 0 when adding; ignored when
+  /// freeing); `by` names who asked (it appears in the event's detail).
+  /// Rejected with the reason if the polygon has fewer than 3 points, a point
+  /// is not finite, or it covers no cell. The one check of an area.
   SubmitResult change_area(const planner::Polygon& area, bool add, const std::string& by);
   /// The current plan of drone `drone` (0 <= drone < drones().size()).
   DronePlan plan(int drone) const;
+  /// The run's counters so far, in O(1).
+  Counters counters() const;
+  /// The full metrics: per order, per journey, exact planner percentiles. Costs
+  /// O(orders + journeys + planner calls log planner calls): for reports, not per step.
   Metrics metrics() const;
   const ScenarioDef& scenario() const;
   /// A hash of the world state (positions, phases, batteries), for determinism checks.

@@ -1,0 +1,355 @@
+// Room: pilot (see pilot.hpp).
+#include "pilot.hpp"
+
+#include "airspace.hpp"
+#include "energy.hpp"
+#include "events.hpp"
+#include "fleet.hpp"
+#include "flight.hpp"
+#include "perception.hpp"
+#include "traffic.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+
+namespace autodrone::sim {
+namespace {
+
+constexpr int kMaxWaits = 30;  // waits for movers in a row; then take the way round
+
+// A query whose wall time counts toward the planner's figures and the leg's cost.
+planner::PlanResult timed_plan(State& st, planner::Planner& pl, const Vec2& a, const Vec2& b) {
+  const auto t0 = std::chrono::steady_clock::now();
+  planner::PlanResult r = pl.plan(a, b);
+  const double us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
+  st.planner_clock.add(us);
+  st.planner_clock.leg_us += us;
+  return r;
+}
+
+planner::PlannerDef window_planner_def(const ScenarioDef& sc) {
+  planner::PlannerDef def;
+  def.clearance_m = sc.drone.radius + sc.clearance;
+  return def;
+}
+
+// A layer d may take at this stop: its own, or one it is not stuck on and
+// no other drone holds here.
+bool layer_open(const ScenarioDef& sc, const State& st, const Drone& d, std::size_t layer) {
+  if (!can_start(sc, st, d, sc.layers[layer])) return false;
+  return static_cast<int>(layer) == d.layer || !layer_taken_here(sc, st, d, layer);
+}
+
+LegPlan failed(std::uint32_t bits, std::string planner_reason = {}) {
+  LegPlan p;
+  p.status = {LegStatus::failure | bits, std::move(planner_reason)};
+  return p;
+}
+
+}  // namespace
+
+std::string LegStatus::reason() const {
+  if (has(invalid_start) || has(invalid_endpoint)) return planner_reason;
+  if (has(no_route)) return "no path to the goal through what it has perceived";
+  if (has(movers_block)) return "movers block the way out of the window";
+  if (has(no_window_exit)) return "no path out of the perceived window";
+  return {};
+}
+
+LegPlan greedy_leg(const ScenarioDef& sc, State& st, const Drone& d, double altitude) {
+  const Window w = perceive(sc, st, d, altitude);
+  planner::Planner pl(w.grid, window_planner_def(sc));
+  const Vec2 s = d.view.position - w.origin;
+  const double R = sc.perception_radius, p = w.grid.cell_size();
+  auto to_world = [&](std::vector<Vec2> pts) {
+    for (Vec2& q : pts) q += w.origin;
+    return pts;
+  };
+  if ((d.goal - d.view.position).norm() <= R - 2 * p) {
+    const planner::PlanResult r = timed_plan(st, pl, s, d.goal - w.origin);
+    if (r.found()) {
+      LegPlan out;
+      out.status.bits = LegStatus::success | LegStatus::to_goal;
+      out.waypoints = to_world(r.waypoints);
+      return out;
+    }
+    if (r.status == planner::Status::invalid_endpoint && r.bad_endpoint == planner::Endpoint::start)
+      return failed(LegStatus::invalid_start, r.reason);
+  }
+  // Candidate stops: the middle of every run of free cells (after clearance
+  // inflation) on a ring just inside the window, so that every corridor
+  // leaving the window offers one. A candidate near an earlier stop of the
+  // journey pays a penalty of twice the radius: the drone prefers new ground
+  // but can still back out of a dead end.
+  struct Candidate {
+    Vec2 at;
+    double bound;   // lower bound of its score
+    double penalty;
+  };
+  std::vector<Candidate> cands;
+  const planner::Grid& free_grid = pl.search_grid();
+  const double ring = R - 2.5 * p;
+  const int samples = std::max(64, static_cast<int>(std::ceil(2 * std::numbers::pi * ring / (0.5 * p))));
+  auto free_at = [&](const Vec2& q) {
+    const Vec2 l = q - w.origin;
+    const int cx = static_cast<int>(std::floor(l.x() / p)), cy = static_cast<int>(std::floor(l.y() / p));
+    return free_grid.inside(cx, cy) && !free_grid.blocked(cx, cy);
+  };
+  auto point_at = [&](int k) -> Vec2 {  // a Vec2, not an Eigen expression of temporaries
+    const double a = 2 * std::numbers::pi * k / samples;
+    return d.view.position + ring * Vec2(std::cos(a), std::sin(a));
+  };
+  int start = 0;  // begin the sweep at a blocked sample so that runs do not wrap
+  while (start < samples && free_at(point_at(start))) ++start;
+  auto add = [&](int from, int to) {  // samples [from, to) form a free run
+    const Vec2 c = point_at((from + to - 1) / 2);
+    const Vec2 l = c - w.origin;
+    const Vec2 snapped = w.origin + Vec2((std::floor(l.x() / p) + 0.5) * p, (std::floor(l.y() / p) + 0.5) * p);
+    double penalty = 0;
+    for (const Vec2& stop : d.stops)
+      if ((stop - snapped).norm() < R / 3) penalty += 2 * R;
+    cands.push_back({snapped, (snapped - d.view.position).norm() + (d.goal - snapped).norm() + penalty, penalty});
+  };
+  if (start == samples) {
+    for (int k = 0; k < samples; k += samples / 16) add(k, k + 1);  // nothing blocks the ring: a few evenly
+  } else {
+    int run = -1;
+    for (int i = 1; i <= samples; ++i) {
+      const int k = (start + i) % samples;
+      const bool f = i < samples && free_at(point_at(k));
+      if (f && run < 0) run = start + i;
+      if (!f && run >= 0) { add(run, start + i); run = -1; }
+    }
+  }
+  std::stable_sort(cands.begin(), cands.end(), [](const Candidate& a, const Candidate& b) { return a.bound < b.bound; });
+  double best = std::numeric_limits<double>::infinity();
+  std::vector<Vec2> best_path;
+  for (const Candidate& c : cands) {
+    if (c.bound >= best) break;  // no later candidate can do better
+    const planner::PlanResult r = timed_plan(st, pl, s, c.at - w.origin);
+    if (!r.found()) continue;
+    const double score = r.length + (d.goal - c.at).norm() + c.penalty;
+    if (score < best) { best = score; best_path = r.waypoints; }
+  }
+  if (best_path.empty()) return failed(LegStatus::no_window_exit);
+  LegPlan out;
+  out.status.bits = LegStatus::success;
+  out.waypoints = to_world(best_path);
+  return out;
+}
+
+bool must_turn_back(const ScenarioDef& sc, State& st, Drone& d) {
+  const Vec2 home = sc.bases[static_cast<std::size_t>(d.view.base)].position;
+  // Plenty left even for three times the straight ways: no need to plan.
+  const double generous = generous_mission_wh(sc, (d.goal - d.view.position).norm(), (home - d.goal).norm(), mass(sc, d));
+  if (d.view.battery_wh >= generous + sc.drone.reserve * sc.drone.battery_wh) return false;
+  planner::Planner& mem = memory(sc, st, d, static_cast<std::size_t>(d.layer));
+  const planner::PlanResult out = timed_plan(st, mem, d.view.position, d.goal);
+  const double out_m = out.found() ? out.length : (d.goal - d.view.position).norm();
+  // The way back is bounded by the way known to be free: retracing the way
+  // out and the way flown so far (then on to the base, if it changed). A
+  // way home through the memory could be shorter, but the memory takes what
+  // it has not seen as free, so it may not exist. Checked at every stop,
+  // this bound keeps the retrace home affordable the whole way.
+  const double back_m = out_m + d.flown + (home - d.origin).norm();
+  const double need = rest_of_mission_wh(sc, out_m, back_m, mass(sc, d), d.view.altitude);
+  return d.view.battery_wh < need + sc.drone.reserve * sc.drone.battery_wh;
+}
+
+void turn_back(const ScenarioDef& sc, State& st, Drone& d, const std::string& why) {
+  reject_assigned(st, d, "aborted: " + why);
+  head_home(sc, d);
+}
+
+void head_home(const ScenarioDef& sc, Drone& d) {
+  d.outbound = false;
+  d.return_from = d.view.position;
+  d.goal = sc.bases[static_cast<std::size_t>(d.view.base)].position;
+  d.stops.clear();
+  d.flown = 0;
+  d.replans = 0;
+  d.waits = 0;
+}
+
+LegPlan leg_toward_goal(const ScenarioDef& sc, State& st, Drone& d, std::size_t layer) {
+  const planner::PlanResult route = timed_plan(st, memory(sc, st, d, layer), d.view.position, d.goal);
+  if (!route.found()) {
+    LegPlan out = failed(LegStatus::no_route);
+    out.route_m = std::numeric_limits<double>::infinity();
+    return out;
+  }
+  // Where the route leaves the window (a little inside its edge).
+  const double q = st.truth.cell_size() / st.refine, R = sc.perception_radius;
+  const double rho = std::max(q, R - (sc.drone.radius + sc.clearance) - 3 * q);
+  const Vec2 c = d.view.position;
+  Vec2 exit = d.goal;
+  bool to_goal = true;
+  double prefix = 0;  // length of the route up to the exit
+  for (std::size_t i = 0; i + 1 < route.waypoints.size(); ++i) {
+    const Vec2 a = route.waypoints[i], b = route.waypoints[i + 1];
+    if ((b - c).norm() <= rho) { prefix += (b - a).norm(); continue; }
+    // First crossing of |a + t (b - a) - c| = rho with t in [0, 1]; a is inside.
+    const Vec2 u = b - a, f = a - c;
+    const double A = u.squaredNorm(), B = 2 * f.dot(u), C = f.squaredNorm() - rho * rho;
+    const double t = A > 0 ? (-B + std::sqrt(std::max(0.0, B * B - 4 * A * C))) / (2 * A) : 0;
+    exit = a + std::clamp(t, 0.0, 1.0) * u;
+    prefix += (exit - a).norm();
+    to_goal = false;
+    break;
+  }
+  const Window w = perceive(sc, st, d, sc.layers[layer], true);
+  planner::Planner pl(w.grid, window_planner_def(sc));
+  planner::PlanResult leg = timed_plan(st, pl, d.view.position - w.origin, exit - w.origin);
+  for (Vec2& v : leg.waypoints) v += w.origin;
+  // Without the movers the leg would be the route's own prefix (a part of a
+  // shortest path is shortest, and inside the window the memory is what was
+  // just perceived), so the comparison needs no second plan.
+  const std::uint32_t movers_only = !leg.found() || leg.length > 1.2 * prefix + 2 * q ? LegStatus::movers_only : 0u;
+  LegPlan out;
+  out.route_m = route.length;
+  if (!leg.found()) {
+    out.status.bits = LegStatus::failure | movers_only;
+    if (leg.status == planner::Status::invalid_endpoint) {
+      out.status.bits |= LegStatus::invalid_endpoint;
+      out.status.planner_reason = leg.reason;
+    } else {
+      out.status.bits |= LegStatus::movers_block;
+    }
+    return out;
+  }
+  out.status.bits = LegStatus::success | movers_only | (to_goal ? LegStatus::to_goal : 0u);
+  out.waypoints = std::move(leg.waypoints);
+  return out;
+}
+
+double wait_seconds(const ScenarioDef& sc, const Drone& d) { return sc.perception_time * (1.0 + std::min(d.waits, 12) / 4.0); }
+
+void perceive_and_plan(const ScenarioDef& sc, State& st, Drone& d) {
+  // A mover about to reach it comes first: the planner keeps the drone's own
+  // surroundings open (it must be able to start), so it would not steer clear.
+  if (st.physics.drone_enabled(d.view.id) && hover_threatened(sc, st, d) && evade(sc, st, d)) return;
+  const double clock_at_start = st.planner_clock.leg_us;
+  if (d.outbound && must_turn_back(sc, st, d)) turn_back(sc, st, d, "battery low: returning to base");
+  const std::vector<int> counts = remember(sc, st, d);
+  int layer = d.layer;
+  if (sc.layer_by_fewest_cells) {
+    // The paper's heuristic: the altitude whose window has the fewest obstacle cells.
+    int best_cells = -1;
+    for (std::size_t k = 0; k < sc.layers.size(); ++k) {
+      if (!layer_open(sc, st, d, k)) continue;  // stuck there, or another drone is there
+      if (best_cells < 0 || counts[k] < best_cells) { best_cells = counts[k]; layer = static_cast<int>(k); }
+    }
+  } else {
+    // The alternative: the shortest way on every layer, with the climb.
+    double best = std::numeric_limits<double>::infinity();
+    for (std::size_t k = 0; k < sc.layers.size(); ++k) {
+      if (!layer_open(sc, st, d, k)) continue;
+      const planner::PlanResult r = timed_plan(st, memory(sc, st, d, k), d.view.position, d.goal);
+      if (!r.found()) continue;
+      const double len = r.length + std::abs(sc.layers[k] - d.view.altitude) * sc.drone.cruise_speed / sc.drone.climb_rate;
+      if (len < best) { best = len; layer = static_cast<int>(k); }
+    }
+  }
+  // What the plans so far say: the leg, whether only movers are in its way
+  // (kept from the last plan that found a route), and the last failure's reason.
+  LegPlan plan;
+  bool static_ok = false;
+  std::string why;
+  auto take = [&](LegPlan p) {
+    if (!p.status.has(LegStatus::no_route)) static_ok = p.status.has(LegStatus::movers_only);
+    if (!p.status.succeeded()) why = p.status.reason();
+    plan = std::move(p);
+  };
+  take(leg_toward_goal(sc, st, d, static_cast<std::size_t>(layer)));
+  double here = plan.route_m;  // the way round the static world on the chosen layer, m
+  if (!plan.status.succeeded() && d.outbound && plan.status.has(LegStatus::no_route)) {
+    // The destination turned out unreachable: give it up and go home.
+    turn_back(sc, st, d, "destination unreachable as perceived");
+    take(leg_toward_goal(sc, st, d, static_cast<std::size_t>(layer)));
+    here = plan.route_m;
+  }
+  if (static_ok && d.outbound && (d.goal - d.view.position).norm() <= sc.perception_radius) {
+    // Movers are in the way, the destination in sight: if no gap ever opens
+    // over it for the way down and up, waiting for one is pointless.
+    const double alt = sc.layers[static_cast<std::size_t>(layer)];
+    if (!column_clear_from(sc, st, d.goal, alt / sc.drone.descent_rate + kDeliverSeconds + alt / sc.drone.climb_rate, kColumnLookahead)) {
+      turn_back(sc, st, d, "the way down to the destination is never clear of moving obstacles");
+      take(leg_toward_goal(sc, st, d, static_cast<std::size_t>(layer)));
+      here = plan.route_m;
+    }
+  }
+  if (static_ok && sc.layers.size() > 1) {
+    // Movers block this layer's way (other drones, mostly: traffic gathers on
+    // the layer the heuristic prefers). Another layer may be clear here: a
+    // climb or descent of some seconds beats hovering in a jam, and drones
+    // waiting for each other on one layer never clear it. Layers in the
+    // heuristic's order. One whose way round the static world, with the
+    // climb counted as flight (as the layer alternative does), is longer by
+    // more than the waiting so far and the next wait would cover is no
+    // better than waiting.
+    std::vector<std::size_t> order;
+    for (std::size_t k = 0; k < sc.layers.size(); ++k)
+      if (static_cast<int>(k) != layer && layer_open(sc, st, d, k)) order.push_back(k);
+    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return counts[a] < counts[b]; });
+    for (std::size_t k : order) {
+      const double climb_m = std::abs(sc.layers[k] - d.view.altitude) * sc.drone.cruise_speed / sc.drone.climb_rate;
+      const double waiting_m = sc.drone.cruise_speed * wait_seconds(sc, d) * (d.waits + 1);
+      LegPlan other = leg_toward_goal(sc, st, d, k);
+      if (!other.status.succeeded() || other.status.has(LegStatus::movers_only) || !(other.route_m + climb_m <= 1.2 * here + waiting_m)) continue;
+      plan = std::move(other);
+      static_ok = false;
+      layer = static_cast<int>(k);
+      emit(st, EventType::replanned, d.view.id, d.view.order, "changing layer: movers block the way on this one", d.view.position);
+      break;
+    }
+  }
+  if (static_ok && d.waits < kMaxWaits) {
+    // Blocked, or sent far round, only by where movers may be: hover and
+    // look again rather than wander off.
+    ++d.waits;
+    emit(st, EventType::replanned, d.view.id, d.view.order, "waiting for a moving obstacle", d.view.position);
+    start_phase(st, d, Phase::perceive, wait_seconds(sc, d));
+    return;
+  }
+  if (!plan.status.succeeded()) {
+    // Still blocked after waiting: take the best greedy stop on the window's edge.
+    LegPlan greedy = greedy_leg(sc, st, d, sc.layers[static_cast<std::size_t>(layer)]);
+    if (!greedy.status.succeeded() && static_ok) {
+      // Only movers (other drones, moving obstacles) are in the way, and
+      // they move on: keep hovering rather than give the drone up. On the
+      // way out it gives the order up after a long wait (the way home is
+      // then planned afresh, as any other).
+      if (d.outbound && ++d.waits > 4 * kMaxWaits) {
+        turn_back(sc, st, d, "way blocked by traffic");
+        d.waits = 0;
+      } else {
+        emit(st, EventType::replanned, d.view.id, d.view.order, "waiting for a moving obstacle", d.view.position);
+      }
+      start_phase(st, d, Phase::perceive, wait_seconds(sc, d));
+      return;
+    }
+    if (!greedy.status.succeeded()) { fail(st, d, why.empty() ? greedy.status.reason() : why); return; }
+    plan = std::move(greedy);
+  }
+  ++st.layer_choices[static_cast<std::size_t>(layer)];
+  if (layer != d.layer || d.view.altitude != sc.layers[static_cast<std::size_t>(layer)]) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%.1f m -> %.1f m", d.view.altitude, sc.layers[static_cast<std::size_t>(layer)]);
+    if (d.view.altitude > 0) emit(st, EventType::altitude_changed, d.view.id, d.view.order, buf, d.view.position);
+    set_layer(sc, st, d, layer);
+  }
+  ++d.replans;
+  d.waits = 0;
+  d.final_leg = plan.status.has(LegStatus::to_goal);
+  d.waypoints = std::move(plan.waypoints);
+  d.plan_us = st.planner_clock.leg_us - clock_at_start;
+  ++d.plan_version;
+  d.next_index = 1;
+  emit(st, EventType::replanned, d.view.id, d.view.order, d.final_leg ? "to goal" : "to stop", d.waypoints.back());
+  start_phase(st, d, Phase::cruise, 0);
+}
+
+}  // namespace autodrone::sim

@@ -1,0 +1,132 @@
+// Room: fleet. The one check of an order, the dispatcher's choice and its
+// range, a pad's queue, chargers in turn, an accepted order not planned twice.
+#include "fleet.hpp"
+
+#include "fixtures.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace autodrone::sim {
+namespace {
+
+// Two bases at either end of a 200 m x 100 m world; a box at x = 96..104, y = 40..60,
+// and a walled-in pocket at x = 150..170, y = 70..90 (walls 2 m thick).
+const char* kTwoBases = R"(
+world: {width: 200, height: 100, cell: 2}
+map:
+  polygons:
+    - {box: [96, 40, 104, 60], height: 100}
+    - {box: [150, 70, 170, 72], height: 100}
+    - {box: [150, 88, 170, 90], height: 100}
+    - {box: [150, 70, 152, 90], height: 100}
+    - {box: [168, 70, 170, 90], height: 100}
+bases:
+  - {name: west, position: [10, 50], drones: 1}
+  - {name: east, position: [190, 50], drones: 1}
+perception: {radius: 40, time: 1}
+)";
+
+OrderDef order_to(Vec2 to, double payload = 0.5, std::string id = "o") {
+  OrderDef o;
+  o.id = std::move(id);
+  o.destination = to;
+  o.payload = payload;
+  return o;
+}
+
+TEST(Fleet, OneCheckOfAnOrderWithItsReason) {
+  const ScenarioDef sc = test::scenario(kTwoBases);
+  State st(sc);
+  EXPECT_FALSE(check_order(sc, st, order_to({50, 20})));
+  EXPECT_EQ(*check_order(sc, st, order_to({250, 20})), "destination is outside the map");
+  EXPECT_EQ(*check_order(sc, st, order_to({NAN, 20})), "destination is not a finite point");
+  EXPECT_EQ(*check_order(sc, st, order_to({100, 50})), "destination is inside an obstacle");
+  EXPECT_EQ(*check_order(sc, st, order_to({50, 20}, NAN)), "payload is not a finite number");
+  EXPECT_EQ(*check_order(sc, st, order_to({50, 20}, -1)), "payload must be >= 0");
+  EXPECT_NE(check_order(sc, st, order_to({50, 20}, 50))->find("exceeds the drones' maximum"), std::string::npos);
+  OrderDef late = order_to({50, 20});
+  late.deadline = INFINITY;
+  EXPECT_EQ(*check_order(sc, st, late), "deadline is not a finite number");
+  EXPECT_EQ(*check_order(sc, st, order_to({160, 80})), "unreachable from every base in range");
+  ScenarioDef weak = sc;
+  weak.drone.battery_wh = 2;
+  EXPECT_EQ(*check_order(weak, st, order_to({50, 20})), "beyond every drone's range from its base");
+}
+
+TEST(Fleet, NearestDroneWithTheBatteryTakesTheOrder) {
+  const ScenarioDef sc = test::scenario(kTwoBases);
+  State st(sc);
+  st.orders.emplace_back(order_to({150, 30}));
+  st.orders.back().released = true;
+  dispatch(sc, st);
+  EXPECT_EQ(st.drones[1].order, 0);  // east is nearer
+  EXPECT_EQ(st.drones[1].view.phase, Phase::takeoff);
+  EXPECT_EQ(st.pad_owner[1], 1);
+  EXPECT_EQ(st.drones[0].order, -1);
+
+  State low(sc);
+  low.drones[1].view.battery_wh = 1;  // east cannot make the round trip
+  low.orders.emplace_back(order_to({150, 30}));
+  low.orders.back().released = true;
+  dispatch(sc, low);
+  EXPECT_EQ(low.drones[0].order, 0);
+  EXPECT_EQ(low.drones[1].order, -1);
+}
+
+TEST(Fleet, ABaseLaunchesOneDroneAtATime) {
+  const ScenarioDef sc = test::scenario(kTwoBases);
+  ScenarioDef two = sc;
+  two.bases[0].drones = 2;
+  two.bases[1].drones = 0;
+  State st(two);
+  for (const char* id : {"a", "b"}) {
+    st.orders.emplace_back(order_to({50, 20}, 0.5, id));
+    st.orders.back().released = true;
+  }
+  dispatch(two, st);
+  EXPECT_EQ(st.drones[0].order, 0);
+  EXPECT_EQ(st.drones[1].order, -1);  // the pad is taken: the second waits
+  EXPECT_EQ(st.orders[1].state, OrderState::waiting);
+}
+
+TEST(Fleet, ChargersInIdOrder) {
+  ScenarioDef sc = test::scenario(kTwoBases);
+  sc.bases[0].drones = 3;
+  sc.bases[0].chargers = 1;
+  State st(sc);
+  for (int i = 0; i < 3; ++i) st.drones[static_cast<std::size_t>(i)].view.phase = Phase::charging;
+  assign_chargers(sc, st);
+  EXPECT_TRUE(st.drones[0].on_charger);
+  EXPECT_FALSE(st.drones[1].on_charger);
+  EXPECT_FALSE(st.drones[2].on_charger);
+  st.drones[0].view.phase = Phase::idle;  // charged: the charger passes on
+  assign_chargers(sc, st);
+  EXPECT_FALSE(st.drones[0].on_charger);
+  EXPECT_TRUE(st.drones[1].on_charger);
+}
+
+TEST(Fleet, AnAcceptedOrderIsNotPlannedAgainAtRelease) {
+  const ScenarioDef sc = test::scenario(kTwoBases);
+  State st(sc);
+  Order checked(order_to({50, 20}));
+  checked.checked_map = st.map_version;  // as submit() leaves it
+  st.orders.push_back(checked);
+  Order unchecked(order_to({60, 20}, 0.5, "u"));
+  st.orders.push_back(unchecked);
+  queue_order(st, 0);
+  queue_order(st, 1);
+  release_orders(sc, st);
+  EXPECT_EQ(st.counters.orders, 2);
+  EXPECT_EQ(st.planner_clock.calls_us.size(), 1u);  // only the unchecked one was planned
+  // An order checked on an older map is checked again.
+  st.orders[0].released = false;
+  st.orders[0].checked_map = st.map_version + 1;
+  queue_order(st, 0);
+  release_orders(sc, st);
+  EXPECT_EQ(st.planner_clock.calls_us.size(), 2u);
+}
+
+}  // namespace
+}  // namespace autodrone::sim

@@ -1,0 +1,94 @@
+// Room: pilot. A leg's status bits and reasons, the greedy stop on the
+// window's edge, turning back for the battery, giving up the unreachable.
+#include "pilot.hpp"
+
+#include "fixtures.hpp"
+#include "perception.hpp"
+
+#include <gtest/gtest.h>
+
+namespace autodrone::sim {
+namespace {
+
+TEST(Pilot, AGoalInTheWindowIsOneLegToTheGoal) {
+  const ScenarioDef sc = test::scenario(test::open_world(1));
+  State st(sc);
+  Drone& d = test::put(sc, st, 0, {20, 50}, Phase::perceive);
+  d.goal = {45, 50};
+  const LegPlan p = leg_toward_goal(sc, st, d, 0);
+  ASSERT_TRUE(p.status.succeeded()) << p.status.reason();
+  EXPECT_TRUE(p.status.has(LegStatus::to_goal));
+  EXPECT_FALSE(p.status.has(LegStatus::movers_only));
+  EXPECT_NEAR(p.route_m, 25, 1e-9);
+  EXPECT_NEAR((p.waypoints.back() - d.goal).norm(), 0, 1e-9);
+}
+
+TEST(Pilot, AFarGoalIsALegToTheWindowsEdge) {
+  const ScenarioDef sc = test::scenario(test::open_world(1));
+  State st(sc);
+  Drone& d = test::put(sc, st, 0, {20, 50}, Phase::perceive);
+  d.goal = {180, 50};
+  const LegPlan p = leg_toward_goal(sc, st, d, 0);
+  ASSERT_TRUE(p.status.succeeded());
+  EXPECT_FALSE(p.status.has(LegStatus::to_goal));
+  const double out = (p.waypoints.back() - d.view.position).norm();
+  EXPECT_LT(out, sc.perception_radius);
+  EXPECT_GT(out, sc.perception_radius - 5);
+  // The greedy stop on the ring heads the same way.
+  const LegPlan g = greedy_leg(sc, st, d, 30);
+  ASSERT_TRUE(g.status.succeeded());
+  EXPECT_FALSE(g.status.has(LegStatus::to_goal));
+  EXPECT_GT(g.waypoints.back().x(), d.view.position.x() + 30);
+}
+
+TEST(Pilot, NoRouteThroughTheMemoryHasItsBitAndReason) {
+  // A wall across the whole 60 m high map at x = 96..104: nothing gets through.
+  const ScenarioDef sc = test::scenario(
+      "world: {width: 200, height: 60, cell: 2}\nmap:\n  polygons:\n    - {box: [96, 0, 104, 60], height: 100}\n"
+      "bases:\n  - {position: [10, 30], drones: 1}\nperception: {radius: 40, time: 1}\n");
+  State st(sc);
+  Drone& d = test::put(sc, st, 0, {80, 30}, Phase::perceive);
+  d.goal = {150, 30};
+  // Nothing remembered yet: the unseen is free, so there is a route, but the window sees the wall across it.
+  const LegPlan first = leg_toward_goal(sc, st, d, 0);
+  EXPECT_FALSE(first.status.has(LegStatus::no_route));
+  EXPECT_TRUE(first.status.has(LegStatus::movers_block));
+  remember(sc, st, d);  // sees the wall from top to bottom: the memory knows it is closed
+  const LegPlan p = leg_toward_goal(sc, st, d, 0);
+  EXPECT_FALSE(p.status.succeeded());
+  EXPECT_TRUE(p.status.has(LegStatus::failure));
+  EXPECT_TRUE(p.status.has(LegStatus::no_route));
+  EXPECT_TRUE(std::isinf(p.route_m));
+  EXPECT_EQ(p.status.reason(), "no path to the goal through what it has perceived");
+}
+
+TEST(Pilot, ReasonsComeFromTheBits) {
+  EXPECT_EQ((LegStatus{LegStatus::failure | LegStatus::movers_block, {}}).reason(), "movers block the way out of the window");
+  EXPECT_EQ((LegStatus{LegStatus::failure | LegStatus::no_window_exit, {}}).reason(), "no path out of the perceived window");
+  EXPECT_EQ((LegStatus{LegStatus::failure | LegStatus::invalid_start, "start (1, 2) is inside an obstacle"}).reason(), "start (1, 2) is inside an obstacle");
+  EXPECT_EQ((LegStatus{LegStatus::success, {}}).reason(), "");
+}
+
+TEST(Pilot, TurnsBackWhenTheBatteryNoLongerCoversTheMission) {
+  const ScenarioDef sc = test::scenario(test::open_world(1));
+  State st(sc);
+  Drone& d = test::put(sc, st, 0, {100, 50}, Phase::perceive);
+  d.goal = {190, 50};
+  d.outbound = true;
+  d.origin = {10, 50};
+  d.flown = 90;
+  EXPECT_FALSE(must_turn_back(sc, st, d));  // a full battery
+  d.view.battery_wh = sc.drone.reserve * sc.drone.battery_wh + 1.0;
+  EXPECT_TRUE(must_turn_back(sc, st, d));
+}
+
+TEST(Pilot, WaitsGrowToFourTimesThePerceptionTime) {
+  const ScenarioDef sc = test::scenario(test::open_world(1));
+  Drone d;
+  EXPECT_DOUBLE_EQ(wait_seconds(sc, d), sc.perception_time);
+  d.waits = 100;
+  EXPECT_DOUBLE_EQ(wait_seconds(sc, d), 4 * sc.perception_time);
+}
+
+}  // namespace
+}  // namespace autodrone::sim

@@ -5,6 +5,8 @@
 
 #include "autodrone/sim/scenario.hpp"
 
+#include <array>
+#include <initializer_list>
 #include <string>
 
 namespace autodrone::sim::test {
@@ -16,6 +18,14 @@ inline ScenarioDef scenario(const std::string& yaml) { return parse_scenario(yam
 inline std::string open_world(int drones = 2, const std::string& extra = "") {
   return "world: {width: 200, height: 100, cell: 2}\nmap: {polygons: []}\nbases:\n  - {name: b0, position: [10, 50], drones: " +
          std::to_string(drones) + "}\nperception: {radius: 40, time: 1}\nlayers: [30, 60]\n" + extra;
+}
+
+/// A world of width x height m at 2 m with 100 m tall boxes [x0, y0, x1, y1] (m) and the given bases' YAML.
+inline std::string boxes_world(double width, double height, std::initializer_list<std::array<double, 4>> boxes, const std::string& bases) {
+  std::string y = "world: {width: " + std::to_string(width) + ", height: " + std::to_string(height) + ", cell: 2}\nmap: {polygons: [";
+  for (const auto& b : boxes)
+    y += "{box: [" + std::to_string(b[0]) + ", " + std::to_string(b[1]) + ", " + std::to_string(b[2]) + ", " + std::to_string(b[3]) + "], height: 100}, ";
+  return y + "]}\nbases:\n" + bases + "perception: {radius: 40, time: 1}\n";
 }
 
 /// Re-indexes the airborne drones (as the step does before its checks).

@@ -13,20 +13,9 @@ namespace {
 
 // Two bases at either end of a 200 m x 100 m world; a box at x = 96..104, y = 40..60,
 // and a walled-in pocket at x = 150..170, y = 70..90 (walls 2 m thick).
-const char* kTwoBases = R"(
-world: {width: 200, height: 100, cell: 2}
-map:
-  polygons:
-    - {box: [96, 40, 104, 60], height: 100}
-    - {box: [150, 70, 170, 72], height: 100}
-    - {box: [150, 88, 170, 90], height: 100}
-    - {box: [150, 70, 152, 90], height: 100}
-    - {box: [168, 70, 170, 90], height: 100}
-bases:
-  - {name: west, position: [10, 50], drones: 1}
-  - {name: east, position: [190, 50], drones: 1}
-perception: {radius: 40, time: 1}
-)";
+const std::string kTwoBases = test::boxes_world(
+    200, 100, {{96, 40, 104, 60}, {150, 70, 170, 72}, {150, 88, 170, 90}, {150, 70, 152, 90}, {168, 70, 170, 90}},
+    "  - {name: west, position: [10, 50], drones: 1}\n  - {name: east, position: [190, 50], drones: 1}\n");
 
 OrderDef order_to(Vec2 to, double payload = 0.5, std::string id = "o") {
   OrderDef o;

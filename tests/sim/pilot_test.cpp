@@ -10,12 +10,19 @@
 namespace autodrone::sim {
 namespace {
 
-TEST(Pilot, AGoalInTheWindowIsOneLegToTheGoal) {
+// A drone perceiving at (20, 50) in the open world, bound for `goal`.
+struct OpenWorldLeg {
+  explicit OpenWorldLeg(Vec2 goal) : d(test::put(sc, st, 0, {20, 50}, Phase::perceive)) { d.goal = goal; }
   const ScenarioDef sc = test::scenario(test::open_world(1));
-  State st(sc);
-  Drone& d = test::put(sc, st, 0, {20, 50}, Phase::perceive);
-  d.goal = {45, 50};
-  const LegPlan p = leg_toward_goal(sc, st, d, 0);
+  State st{sc};
+  Drone& d;
+};
+
+TEST(Pilot, AGoalInTheWindowIsOneLegToTheGoal) {
+  OpenWorldLeg w({45, 50});
+  const ScenarioDef& sc = w.sc;
+  Drone& d = w.d;
+  const LegPlan p = leg_toward_goal(sc, w.st, d, 0);
   ASSERT_TRUE(p.status.succeeded()) << p.status.reason();
   EXPECT_TRUE(p.status.has(LegStatus::to_goal));
   EXPECT_FALSE(p.status.has(LegStatus::movers_only));
@@ -24,10 +31,10 @@ TEST(Pilot, AGoalInTheWindowIsOneLegToTheGoal) {
 }
 
 TEST(Pilot, AFarGoalIsALegToTheWindowsEdge) {
-  const ScenarioDef sc = test::scenario(test::open_world(1));
-  State st(sc);
-  Drone& d = test::put(sc, st, 0, {20, 50}, Phase::perceive);
-  d.goal = {180, 50};
+  OpenWorldLeg w({180, 50});
+  const ScenarioDef& sc = w.sc;
+  State& st = w.st;
+  Drone& d = w.d;
   const LegPlan p = leg_toward_goal(sc, st, d, 0);
   ASSERT_TRUE(p.status.succeeded());
   EXPECT_FALSE(p.status.has(LegStatus::to_goal));

@@ -5,6 +5,7 @@
 #include "autodrone/sim/world.hpp"
 
 #include <CLI/CLI.hpp>
+#include <box2d/box2d.h>
 
 #include <sys/resource.h>
 
@@ -94,6 +95,53 @@ std::string city_yaml(int drones, double sim_seconds, std::uint64_t seed) {
   return y.str();
 }
 
+// The ceiling beside each run: raw Box2D with as many awake dynamic circles
+// (the drone's radius) flying at cruise speed through the same city's static
+// boxes, stepped as the simulation steps it (1/50 s, 4 velocity and 2 position
+// iterations, no continuous collision). Returns sim seconds per wall second
+// over `steps` steps.
+double raw_box2d_factor(const sim::ScenarioDef& s, const std::vector<Box>& boxes, int bodies, int steps) {
+  b2World world(b2Vec2(0, 0));
+  world.SetContinuousPhysics(false);
+  for (const Box& b : boxes) {
+    b2BodyDef def;
+    b2Body* body = world.CreateBody(&def);
+    b2PolygonShape shape;
+    const float hw = static_cast<float>((b.x1 - b.x0) / 2), hh = static_cast<float>((b.y1 - b.y0) / 2);
+    shape.SetAsBox(hw, hh, b2Vec2(static_cast<float>(b.x0) + hw, static_cast<float>(b.y0) + hh), 0);
+    body->CreateFixture(&shape, 0);
+  }
+  std::mt19937_64 rng(3);
+  auto uni = [&](double a, double b) { return a + (b - a) * static_cast<double>(rng() >> 11) * 0x1.0p-53; };
+  std::vector<b2Body*> drones;
+  std::vector<b2Vec2> velocity;
+  for (int i = 0; i < bodies; ++i) {
+    b2BodyDef def;
+    def.type = b2_dynamicBody;
+    def.fixedRotation = true;
+    for (;;) {  // on a free cell
+      def.position.Set(static_cast<float>(uni(5, s.map.width_m() - 5)), static_cast<float>(uni(5, s.map.height_m() - 5)));
+      const int cx = static_cast<int>(def.position.x / s.map.cell_size()), cy = static_cast<int>(def.position.y / s.map.cell_size());
+      if (!s.map.blocked(cx, cy)) break;
+    }
+    b2Body* body = world.CreateBody(&def);
+    b2CircleShape circle;
+    circle.m_radius = static_cast<float>(s.drone.radius);
+    body->CreateFixture(&circle, 1);
+    const double a = uni(0, 2 * M_PI);
+    velocity.emplace_back(static_cast<float>(s.drone.cruise_speed * std::cos(a)), static_cast<float>(s.drone.cruise_speed * std::sin(a)));
+    drones.push_back(body);
+  }
+  const float dt = static_cast<float>(1.0 / s.step_hz);
+  const auto t0 = std::chrono::steady_clock::now();
+  for (int k = 0; k < steps; ++k) {
+    for (std::size_t i = 0; i < drones.size(); ++i) drones[i]->SetLinearVelocity(velocity[i]);  // the controller sets every velocity
+    world.Step(dt, 4, 2);
+  }
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return static_cast<double>(steps) * dt / wall;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -116,11 +164,14 @@ int main(int argc, char** argv) {
   std::filesystem::create_directories(out_dir);
   std::setvbuf(stdout, nullptr, _IOLBF, 0);
   std::ofstream csv(out_dir + "/sim.csv");
-  csv << "drones,sim_s,wall_s,real_time_factor,steps,delivered,orders,collisions,separation_losses,planner_calls,planner_p99_us,peak_rss_mb\n";
+  csv << "drones,sim_s,wall_s,real_time_factor,steps,delivered,orders,collisions,separation_losses,planner_calls,planner_p99_us,peak_rss_mb,"
+         "raw_box2d_factor\n";
   std::vector<std::pair<double, double>> points;
   for (int n : counts) {
     const auto t_build = std::chrono::steady_clock::now();
-    sim::World world(city(n, seconds, 17));
+    std::vector<Box> boxes;
+    const sim::ScenarioDef def = city(n, seconds, 17, &boxes);
+    sim::World world(def);
     const double build_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_build).count();
     const auto t0 = std::chrono::steady_clock::now();
     auto last = t0;
@@ -138,12 +189,13 @@ int main(int argc, char** argv) {
     getrusage(RUSAGE_SELF, &u);
     const double rtf = m.sim_time / wall;
     points.push_back({n, rtf});
+    const double raw = raw_box2d_factor(def, boxes, n, 300);
     std::printf("%6d drones: %6.0f s simulated in %7.2f s wall = %8.1fx real time (world built in %.2f s); delivered %d of %d, collisions %d, "
-                "separation losses %d, planner calls %llu (p99 %.0f us), peak RSS %ld MB\n",
+                "separation losses %d, planner calls %llu (p99 %.0f us), peak RSS %ld MB; raw Box2D with %d awake bodies: %.1fx\n",
                 n, m.sim_time, wall, rtf, build_s, m.delivered, m.orders, m.collisions, m.separation_losses,
-                static_cast<unsigned long long>(m.planner_calls), m.planner_us_p99, u.ru_maxrss / 1024);
+                static_cast<unsigned long long>(m.planner_calls), m.planner_us_p99, u.ru_maxrss / 1024, n, raw);
     csv << n << "," << m.sim_time << "," << wall << "," << rtf << "," << m.steps << "," << m.delivered << "," << m.orders << "," << m.collisions << ","
-        << m.separation_losses << "," << m.planner_calls << "," << m.planner_us_p99 << "," << u.ru_maxrss / 1024 << "\n";
+        << m.separation_losses << "," << m.planner_calls << "," << m.planner_us_p99 << "," << u.ru_maxrss / 1024 << "," << raw << "\n";
   }
   // Log-log plot of the real-time factor against the fleet size.
   std::ostringstream os;

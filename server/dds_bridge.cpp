@@ -227,6 +227,7 @@ void DdsBridge::write_state_snapshot(const std::vector<sim::DroneView>& drones, 
     s.x = d.position.x();
     s.y = d.position.y();
     s.z = d.altitude;
+    s.vz = d.vertical_speed;
     s.vx = d.velocity.x();
     s.vy = d.velocity.y();
     s.heading_deg = d.heading_deg;

@@ -17,9 +17,9 @@ static_assert(same(Phase::idle, autodrone_msg_IDLE) && same(Phase::charging, aut
                   same(Phase::takeoff, autodrone_msg_TAKEOFF) && same(Phase::perceive, autodrone_msg_PERCEIVE) &&
                   same(Phase::cruise, autodrone_msg_CRUISE) && same(Phase::descend, autodrone_msg_DESCEND) &&
                   same(Phase::deliver, autodrone_msg_DELIVER) && same(Phase::climb, autodrone_msg_CLIMB) && same(Phase::land, autodrone_msg_LAND) &&
-                  same(Phase::failed, autodrone_msg_FAILED),
+                  same(Phase::failed, autodrone_msg_FAILED) && same(Phase::change_layer, autodrone_msg_CHANGE_LAYER),
               "the IDL's Phase enum must list the simulation's phases in the same order");
-static_assert(sim::kPhaseCount == static_cast<int>(autodrone_msg_FAILED) + 1, "the IDL's Phase enum must have as many values as the simulation has phases");
+static_assert(sim::kPhaseCount == static_cast<int>(autodrone_msg_CHANGE_LAYER) + 1, "the IDL's Phase enum must have as many values as the simulation has phases");
 static_assert(sim::kPhaseCount == std::extent_v<decltype(autodrone_msg_Status::drones_by_phase)>,
               "Status.drones_by_phase must have one count per phase");
 static_assert(sim::kPhaseNames.size() == dds::kPhaseNames.size(), "the clients' phase names must be as many as the simulation's phases");

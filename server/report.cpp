@@ -67,6 +67,8 @@ nlohmann::json make_report(const sim::World& world, const sim::Metrics& m, const
       {"on_time_rate", m.on_time_rate},
       {"greedy_ratio_mean", m.greedy_ratio_mean},
       {"greedy_ratio_max", m.greedy_ratio_max},
+      {"greedy_ratio_p50", m.greedy_ratio_p50},
+      {"greedy_ratio_p95", m.greedy_ratio_p95},
       {"replans_by_reason", m.replans_by_reason},
       {"layer_choices", layers},
       {"planner", {{"calls", m.planner_calls}, {"us_p50", m.planner_us_p50}, {"us_p99", m.planner_us_p99}}},

@@ -21,4 +21,4 @@ add_library(autodrone_sim
   src/traffic.cpp)
 add_library(autodrone::sim ALIAS autodrone_sim)
 target_include_directories(autodrone_sim PUBLIC include PRIVATE src)
-target_link_libraries(autodrone_sim PUBLIC autodrone::planner PRIVATE box2d::box2d yaml-cpp ${STB_LIBRARY} autodrone_warnings)
+target_link_libraries(autodrone_sim PUBLIC autodrone::planner PRIVATE box2d::box2d yaml-cpp nlohmann_json::nlohmann_json ${STB_LIBRARY} autodrone_warnings)

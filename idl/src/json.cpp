@@ -36,7 +36,7 @@ FIELDS(autodrone_msg_DroneState) {
   v("id", s.id); v("sim_time", s.sim_time); v("base", s.base); v("phase", s.phase); v("x", s.x); v("y", s.y); v("z", s.z);
   v("vx", s.vx); v("vy", s.vy); v("heading_deg", s.heading_deg); v("battery_wh", s.battery_wh);
   v("battery_fraction", s.battery_fraction); v("payload_kg", s.payload_kg); v("order", s.order); v("returning", s.returning);
-  v("next_waypoint", s.next_waypoint);
+  v("next_waypoint", s.next_waypoint); v("vz", s.vz);
 }
 FIELDS(autodrone_msg_ObstacleState) {
   v("id", s.id); v("name", s.name); v("sim_time", s.sim_time); v("position", s.position); v("velocity", s.velocity);

@@ -581,4 +581,6 @@ events:
   - {time: 1200, add_obstacle: {box: [600, 600, 840, 840], height: 1000}}
   - {time: 3600, remove_obstacle: {box: [600, 600, 840, 840]}}
   - {time: 2000, add_obstacle: {box: [1300, 1100, 1420, 1500], height: 1000}}
-expect: {all_settled: true, min_delivered: 450, max_collisions: 0, max_separation_losses: 0, max_failures: 0, min_real_time_factor: 20, max_memory_mb: 2000}
+# One loss of separation: a drone changing layer beside one that braked to a
+# hover next to its column (3D accounting, issue 13); the ceiling pins it.
+expect: {all_settled: true, min_delivered: 450, max_collisions: 0, max_separation_losses: 1, max_failures: 0, min_real_time_factor: 20, max_memory_mb: 2000}

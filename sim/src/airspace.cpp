@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace autodrone::sim {
 
@@ -101,16 +102,69 @@ std::optional<std::string> check_area(const State& st, const planner::Polygon& a
 
 namespace {
 
-// A flying drone below the area's height is within its clearance of a cell under it.
+// The cells under an area grown by a margin (a conservative square growth),
+// as a bitmap over their bounding box, for quick tests of points.
+struct GrownArea {
+  int x0 = 0, y0 = 0, w = 0, h = 0;
+  double cell = 1;
+  std::vector<char> in;
+  bool contains(const Vec2& p) const {
+    const int x = static_cast<int>(std::floor(p.x() / cell)) - x0, y = static_cast<int>(std::floor(p.y() / cell)) - y0;
+    return x >= 0 && y >= 0 && x < w && y < h && in[static_cast<std::size_t>(y) * w + x];
+  }
+};
+
+GrownArea grow(const State& st, const std::vector<planner::Cell>& cells, double margin) {
+  GrownArea g;
+  g.cell = st.truth.cell_size();
+  if (cells.empty()) return g;
+  const int k = static_cast<int>(std::ceil(margin / g.cell));
+  int x1 = cells[0].x, y1 = cells[0].y;
+  g.x0 = x1;
+  g.y0 = y1;
+  for (const planner::Cell& c : cells) { g.x0 = std::min(g.x0, c.x); x1 = std::max(x1, c.x); g.y0 = std::min(g.y0, c.y); y1 = std::max(y1, c.y); }
+  g.x0 -= k;
+  g.y0 -= k;
+  g.w = x1 + k - g.x0 + 1;
+  g.h = y1 + k - g.y0 + 1;
+  g.in.assign(static_cast<std::size_t>(g.w) * static_cast<std::size_t>(g.h), 0);
+  for (const planner::Cell& c : cells)
+    for (int y = c.y - k; y <= c.y + k; ++y)
+      for (int x = c.x - k; x <= c.x + k; ++x) g.in[static_cast<std::size_t>(y - g.y0) * g.w + (x - g.x0)] = 1;
+  return g;
+}
+
+// The cruising drone's leg, from where it is, comes into the area within `range` m.
+bool leg_enters(const Drone& d, const GrownArea& g, double range) {
+  Vec2 at = d.view.position;
+  double done = 0;
+  const double step = g.cell / 2;
+  for (std::size_t k = d.next_index; k < d.waypoints.size() && done <= range; ++k) {
+    const Vec2 to = d.waypoints[k] - at;
+    const double len = to.norm();
+    for (double s = 0; s < len && done + s <= range; s += step)
+      if (g.contains(at + to * (s / len))) return true;
+    done += len;
+    at = d.waypoints[k];
+  }
+  return done <= range && g.contains(at);
+}
+
+// A flying drone below the area's height is within its clearance of a cell
+// under it, or cruises toward it and could not stop short of it: its
+// stopping distance, a second of flight and its clearance.
 bool area_has_drone(const ScenarioDef& sc, const State& st, const planner::Polygon& area) {
   const std::vector<planner::Cell> cells = st.truth.cells_under_hull(area.points);
   if (cells.empty()) return false;
   int x0 = cells[0].x, x1 = x0, y0 = cells[0].y, y1 = y0;
   for (const planner::Cell& c : cells) { x0 = std::min(x0, c.x); x1 = std::max(x1, c.x); y0 = std::min(y0, c.y); y1 = std::max(y1, c.y); }
   const double p = st.truth.cell_size(), m = sc.drone.radius + sc.clearance;
+  const GrownArea grown = grow(st, cells, m);
   for (const Drone& d : st.drones) {
     if (!st.physics.drone_enabled(d.view.id) || d.view.altitude >= area.height_m) continue;
     const Vec2 q = d.view.position;
+    const double v = d.view.velocity.norm(), ahead = v * v / (2 * 2 * sc.drone.acceleration) + v;
+    if (d.view.phase == Phase::cruise && leg_enters(d, grown, ahead)) return true;
     if (q.x() < x0 * p - m || q.x() > (x1 + 1) * p + m || q.y() < y0 * p - m || q.y() > (y1 + 1) * p + m) continue;
     for (const planner::Cell& c : cells) {
       const double dx = std::max({c.x * p - q.x(), 0.0, q.x() - (c.x + 1) * p}), dy = std::max({c.y * p - q.y(), 0.0, q.y() - (c.y + 1) * p});
@@ -118,6 +172,17 @@ bool area_has_drone(const ScenarioDef& sc, const State& st, const planner::Polyg
     }
   }
   return false;
+}
+
+// After an addition: drones whose legs run into it brake and plan again.
+void replan_legs_into(const ScenarioDef& sc, State& st, const planner::Polygon& area) {
+  const GrownArea grown = grow(st, st.truth.cells_under_hull(area.points), sc.drone.radius + sc.clearance);
+  for (Drone& d : st.drones)
+    if (d.view.phase == Phase::cruise && !d.braking && d.view.altitude < area.height_m && leg_enters(d, grown, std::numeric_limits<double>::infinity())) {
+      d.braking = true;
+      d.evading = false;
+      emit(st, EventType::replanned, d.view.id, d.view.order, "obstacle added ahead", d.view.position);
+    }
 }
 
 }  // namespace
@@ -132,6 +197,7 @@ void change_area(const ScenarioDef& sc, State& st, const planner::Polygon& area,
   st.global.clear();
   ++st.map_version;
   emit(st, add ? EventType::obstacle_added : EventType::obstacle_removed, -1, "", by, area.points.front());
+  if (add) replan_legs_into(sc, st, area);
 }
 
 void apply_deferred_additions(const ScenarioDef& sc, State& st) {

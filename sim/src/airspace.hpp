@@ -32,9 +32,12 @@ planner::Planner& global_planner(const ScenarioDef& sc, State& st, int layer);
 std::optional<std::string> check_area(const State& st, const planner::Polygon& area, bool add);
 
 /// Blocks (add) or frees the cells under the polygon's hull in the true world.
-/// An obstacle never appears on top of a flying drone: an addition that would
-/// cover one (with its clearance, below the obstacle's height) waits until the
-/// drones have moved on (apply_deferred_additions).
+/// An obstacle never appears on top of a flying drone, nor in front of one
+/// too close to stop: an addition that would cover one (with its clearance,
+/// below the obstacle's height), or that a cruising drone's leg runs into
+/// within its stopping distance and a second of flight, waits until the
+/// drones have moved on (apply_deferred_additions). Once it is there, every
+/// drone whose leg runs into it brakes and plans again.
 void change_area(const ScenarioDef& sc, State& st, const planner::Polygon& area, bool add, const std::string& by);
 
 /// Applies the deferred additions no drone is under any more.

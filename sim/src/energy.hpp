@@ -5,8 +5,10 @@
 // Hover power (Dorling et al. 2017, "Vehicle Routing Problems for Drone
 // Delivery", eq. 4): P = m^1.5 sqrt(g^3 / (2 rho zeta h)), air density
 // rho = 1.204 kg/m^3, h = 6 rotors with zeta = 0.0064 m^2 of blade disc each
-// (their DJI S900 example). Cruise is taken at hover power, as in their model;
-// climbing adds m g v / eta, eta = 0.7.
+// (their DJI S900 example). Cruise is taken at hover power, as in their model.
+// The climb term: rising at vz > 0 adds m g vz / eta, eta = 0.7 (the work
+// against gravity at the rotors' efficiency); descending is taken at hover
+// power. Vertical flight follows a trapezoidal speed profile (flight.hpp).
 
 #include "state.hpp"
 
@@ -39,8 +41,15 @@ double rest_of_mission_wh(const ScenarioDef& sc, double out_m, double back_m, do
 /// each way, climbs to the top layer): a drone with this much left need not plan.
 double generous_mission_wh(const ScenarioDef& sc, double to_goal_m, double goal_to_home_m, double loaded);
 
-/// Drains one step of the drone's battery by its phase (or charges it on a
-/// charger); a drone whose battery runs empty fails.
+/// A change of altitude by dz m (up positive) at total mass `mass_kg`, as the
+/// metres of cruise the same energy flies: its time at the climb or descent
+/// rate (trapezoidal profile) at hover power, plus the climb term when rising,
+/// over the energy of a metre of cruise. Both layer rules count it.
+double altitude_change_m(const ScenarioDef& sc, double mass_kg, double dz);
+
+/// Drains one step of the drone's battery (or charges it on a charger):
+/// airborne, hover power plus the climb term of its current vz; a drone whose
+/// battery runs empty fails.
 void drain(const ScenarioDef& sc, State& st, Drone& d);
 
 }  // namespace autodrone::sim

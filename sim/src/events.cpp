@@ -1,7 +1,9 @@
 // Room: events (see events.hpp), and the event log's line format.
 #include "events.hpp"
 
-#include <cstdio>
+#include <nlohmann/json.hpp>
+
+#include <cmath>
 
 namespace autodrone::sim {
 namespace {
@@ -12,15 +14,8 @@ constexpr const char* kEventNames[] = {
 #undef AUTODRONE_SIM_EVENT_NAME
 };
 
-std::string json_escape(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    if (c == '"' || c == '\\') { out += '\\'; out += c; }
-    else if (static_cast<unsigned char>(c) < 0x20) { char b[8]; std::snprintf(b, sizeof b, "\\u%04x", c); out += b; }
-    else out += c;
-  }
-  return out;
-}
+// Rounded to a thousandth: the log shows ms and mm, and its shortest form is short.
+double thousandths(double v) { return std::round(v * 1000) / 1000 + 0.0; }  // + 0.0: no "-0.0"
 
 }  // namespace
 
@@ -30,19 +25,17 @@ const char* to_string(EventType t) {
 }
 
 std::string to_json_line(const Event& e) {
-  char head[160];
-  std::snprintf(head, sizeof head, "{\"t\":%.3f,\"type\":\"%s\",\"drone\":%d,\"x\":%.3f,\"y\":%.3f", e.time, to_string(e.type), e.drone,
-                e.where.x(), e.where.y());
-  std::string s = head;
-  if (!e.order.empty()) s += ",\"order\":\"" + json_escape(e.order) + "\"";
-  if (!e.detail.empty()) s += ",\"detail\":\"" + json_escape(e.detail) + "\"";
-  s += "}";
-  return s;
+  nlohmann::ordered_json j{{"t", thousandths(e.time)}, {"type", to_string(e.type)}, {"drone", e.drone},
+                           {"x", thousandths(e.where.x())}, {"y", thousandths(e.where.y())}, {"z", thousandths(e.altitude)}};
+  if (!e.order.empty()) j["order"] = e.order;
+  if (!e.detail.empty()) j["detail"] = e.detail;
+  return j.dump();
 }
 
 void emit(State& st, EventType t, int drone, const std::string& order, const std::string& detail, Vec2 where) {
   if (t == EventType::replanned) ++st.replans_by_reason[detail];
-  st.events.push_back({st.now, t, drone, order, detail, where});
+  const double z = drone >= 0 ? st.drones[static_cast<std::size_t>(drone)].view.altitude : 0.0;
+  st.events.push_back({st.now, t, drone, order, detail, where, z});
 }
 
 }  // namespace autodrone::sim

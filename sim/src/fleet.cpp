@@ -140,7 +140,9 @@ void dispatch(const ScenarioDef& sc, State& st) {
   if (idle.empty()) return;
   for (std::size_t b = 0; b < sc.bases.size(); ++b)
     for_each_drone_near(st, sc.bases[b].position, pad, [&](const Drone& d) {
-      if (st.physics.drone_enabled(d.view.id) && (d.view.position - sc.bases[b].position).norm() < pad) pad_busy[b] = 1;
+      // Anything airborne over the pad, or going down to (or up from) a destination beside it.
+      const bool there = st.physics.drone_enabled(d.view.id) || vertical(d.view.phase) || d.view.phase == Phase::deliver;
+      if (there && (d.view.position - sc.bases[b].position).norm() < pad) pad_busy[b] = 1;
     });
   for (std::size_t oi : waiting) {
     Order& o = st.orders[oi];
@@ -173,7 +175,7 @@ void dispatch(const ScenarioDef& sc, State& st) {
     emit(st, EventType::order_assigned, d.view.id, o.def.id, "", d.view.position);
     o.m.wait_s = st.now - o.def.release;
     o.takeoff_time = st.now;
-    start_phase(st, d, Phase::takeoff, sc.layers[0] / sc.drone.climb_rate);
+    start_vertical(st, d, Phase::takeoff, sc.layers[0]);
     pad_busy[static_cast<std::size_t>(d.view.base)] = 1;
     st.pad_owner[static_cast<std::size_t>(d.view.base)] = d.view.id;
     emit(st, EventType::takeoff, d.view.id, o.def.id, "", d.view.position);

@@ -13,6 +13,11 @@
 
 namespace autodrone::sim {
 
+double vertical_seconds(double height, double rate, double a) {
+  if (height <= 0) return 0;
+  return height >= rate * rate / a ? height / rate + rate / a : 2 * std::sqrt(height / a);
+}
+
 void start_phase(State& st, Drone& d, Phase p, double duration) {
   if (d.view.phase != p)
     emit(st, EventType::phase_changed, d.view.id, d.view.order, std::string(to_string(d.view.phase)) + " -> " + to_string(p), d.view.position);
@@ -23,9 +28,39 @@ void start_phase(State& st, Drone& d, Phase p, double duration) {
   if (!flying) st.physics.stop_drone(d.view.id);
 }
 
+void start_vertical(State& st, Drone& d, Phase p, double z) {
+  start_phase(st, d, p, 0);
+  d.z_target = z;
+}
+
+bool climb_step(const ScenarioDef& sc, State& st, Drone& d) {
+  double& z = d.view.altitude;
+  double& vz = d.view.vertical_speed;
+  const double dz = d.z_target - z, a = sc.drone.acceleration, dt = st.dt;
+  if (std::abs(dz) < 1e-9 && std::abs(vz) <= a * dt + 1e-12) {
+    z = d.z_target;
+    vz = 0;
+    return true;
+  }
+  const double rate = dz > 0 ? sc.drone.climb_rate : sc.drone.descent_rate;
+  // The fastest it may go and still stop on the target: sqrt(2 a |dz|).
+  const double want = std::copysign(std::min(rate, std::sqrt(2 * a * std::abs(dz))), dz);
+  vz += std::clamp(want - vz, -a * dt, a * dt);
+  const double move = vz * dt;
+  if ((dz > 0 && move >= dz) || (dz < 0 && move <= dz) || std::abs(vz) < 1e-12) {
+    // Reaching it this step: at the profile's end the speed is within a step's acceleration of 0.
+    z = d.z_target;
+    vz = 0;
+    return true;
+  }
+  z += move;
+  return false;
+}
+
 void set_layer(const ScenarioDef& sc, State& st, Drone& d, int layer) {
   d.layer = layer;
   d.view.altitude = sc.layers[static_cast<std::size_t>(layer)];
+  d.view.vertical_speed = 0;
   st.physics.set_drone_layer(d.view.id, layer);
 }
 
@@ -53,9 +88,19 @@ void arrive(const ScenarioDef& sc, State& st, Drone& d) {
   // Going down (and, to deliver, up again) the drone passes every altitude
   // under its layer and cannot step aside: it waits, hovering, until no
   // moving obstacle will come to its column in that time.
-  const double down = d.view.altitude / sc.drone.descent_rate;
-  const double vertical = d.outbound ? down + kDeliverSeconds + d.view.altitude / sc.drone.climb_rate : down;
-  if (!column_clear(sc, st, d, vertical)) {
+  const double a = sc.drone.acceleration;
+  if (sc.avoidance) {
+    // Another drone on a layer it would pass, beside the column, or in it: hover until it has gone.
+    for (std::size_t k = 0; k < sc.layers.size(); ++k)
+      if (sc.layers[k] < d.view.altitude && layer_taken_here(sc, st, d, k)) {
+        emit(st, EventType::replanned, d.view.id, d.view.order, "waiting for a drone to clear the way down", d.view.position);
+        start_phase(st, d, Phase::perceive, sc.perception_time);
+        return;
+      }
+  }
+  const double down = vertical_seconds(d.view.altitude, sc.drone.descent_rate, a);
+  const double vertical = d.outbound ? down + kDeliverSeconds + vertical_seconds(d.view.altitude, sc.drone.climb_rate, a) : down;
+  if (sc.avoidance && !column_clear(sc, st, d, vertical)) {
     // The routes are published, so the wait is known: hover until the
     // column will be clear for the whole way down (and up). A destination
     // no gap in the traffic ever opens over is given up at once, rather
@@ -70,35 +115,34 @@ void arrive(const ScenarioDef& sc, State& st, Drone& d) {
     start_phase(st, d, Phase::perceive, from ? *from : sc.perception_time);
     return;
   }
-  if (d.outbound) start_phase(st, d, Phase::descend, down);
-  else start_phase(st, d, Phase::land, down);
+  start_vertical(st, d, d.outbound ? Phase::descend : Phase::land, 0.0);
 }
 
 }  // namespace
 
 void fly(const ScenarioDef& sc, State& st, Drone& d) {
-  const Vec2f bp = st.physics.drone_position(d.view.id);
+  const Vec2f bp = st.physics.drone_position(d.view.id), bv = st.physics.drone_velocity(d.view.id);
   const Vec2 pos(bp.x, bp.y);
+  const double speed = std::hypot(bv.x, bv.y);
+  double cap = d.speed_cap;  // m/s: giving way to traffic, or holding for the pad
+  d.holding_for_pad = false;
   if (!d.outbound && !d.evading) {
-    // Coming home (a stop near the base included): take the pad, or hover
-    // outside its surroundings until it is free. (An escape from a mover
-    // is flown first.)
+    // Coming home (a stop near the base included): take the pad, or brake
+    // along the leg to a hover outside its surroundings until it is free. It
+    // looks ahead by its stopping distance, so that it stops outside them.
+    // (An escape from a mover is flown first.)
     const auto b = static_cast<std::size_t>(d.view.base);
-    if ((pos - sc.bases[b].position).norm() < pad_hold_radius(sc)) {
-      if (st.pad_owner[b] < 0) st.pad_owner[b] = d.view.id;
-      if (st.pad_owner[b] != d.view.id) {
-        st.physics.stop_drone(d.view.id);
-        d.holding_for_pad = true;
-        return;
-      }
+    const double to_pad = (pos - sc.bases[b].position).norm(), stopping = speed * speed / (2 * brake_decel(sc));
+    if (to_pad < pad_hold_radius(sc) && st.pad_owner[b] < 0) st.pad_owner[b] = d.view.id;
+    if (to_pad < pad_hold_radius(sc) + stopping && st.pad_owner[b] >= 0 && st.pad_owner[b] != d.view.id) {
+      d.holding_for_pad = true;
+      cap = 0;
+      if (speed == 0) return;  // hovering there
     }
   }
-  d.holding_for_pad = false;
   const Vec2 wp = d.waypoints[d.next_index];
   const Vec2 to = wp - pos;
   const double dist = to.norm();
-  const Vec2f bv = st.physics.drone_velocity(d.view.id);
-  const double speed = std::hypot(bv.x, bv.y);
   if (dist < 1e-3 || dist <= speed * st.dt * 0.5) {
     st.physics.place_drone(d.view.id, wp);
     if (d.next_index + 1 < d.waypoints.size()) { ++d.next_index; return; }
@@ -117,17 +161,24 @@ void fly(const ScenarioDef& sc, State& st, Drone& d) {
   }
   const double a = sc.drone.acceleration;
   double v = std::min({sc.drone.cruise_speed, std::sqrt(v_turn * v_turn + 2 * a * dist), speed + a * st.dt, dist / st.dt});
-  // Giving way to traffic: down to the cap, braking no harder than it can.
-  if (v > d.speed_cap) v = std::max(d.speed_cap, std::min(v, speed - brake_decel(sc) * st.dt));
-  st.physics.set_drone_velocity(d.view.id, to / dist * v);
+  // Under a cap: down to it, braking no harder than it can.
+  if (v > cap) v = std::max(cap, std::min(v, speed - brake_decel(sc) * st.dt));
+  Vec2 vel = to / dist * v;
+  if (d.evading) {
+    // An escape starts from whatever the drone was doing: its velocity turns at most at the braking rate.
+    const Vec2 now(bv.x, bv.y), change = vel - now;
+    const double most = brake_decel(sc) * st.dt;
+    if (change.norm() > most) vel = now + change * (most / change.norm());
+  }
+  st.physics.set_drone_velocity(d.view.id, vel);
 }
 
 void timed_phase_done(const ScenarioDef& sc, State& st, Drone& d) {
   switch (d.view.phase) {
     case Phase::takeoff:
-      // Coming up into a layer beside a drone that is there: climb on slowly.
-      if (layer_taken_here(sc, st, d, 0)) { d.phase_until = st.now + 1.0; break; }
-      d.view.altitude = sc.layers[0];
+      // Coming up into a layer beside a drone that is there: hover a second
+      // more, unless a mover is coming (then it takes the layer, and gets out of the way there).
+      if (sc.avoidance && layer_taken_here(sc, st, d, 0) && !hover_threatened(sc, st, d)) { d.phase_until = st.now + 1.0; break; }
       set_layer(sc, st, d, 0);
       start_phase(st, d, Phase::perceive, sc.perception_time);
       break;
@@ -137,12 +188,21 @@ void timed_phase_done(const ScenarioDef& sc, State& st, Drone& d) {
       record_delivery(sc, st, d);
       d.view.payload = 0;
       st.physics.set_drone_mass(d.view.id, mass(sc, d));
-      start_phase(st, d, Phase::climb, d.view.altitude / sc.drone.climb_rate);
+      start_vertical(st, d, Phase::climb, sc.layers[static_cast<std::size_t>(d.layer)]);
       break;
     case Phase::climb:
-      if (layer_taken_here(sc, st, d, static_cast<std::size_t>(d.layer))) { d.phase_until = st.now + 1.0; break; }
+      if (sc.avoidance && layer_taken_here(sc, st, d, static_cast<std::size_t>(d.layer)) && !hover_threatened(sc, st, d)) {
+        d.phase_until = st.now + 1.0;
+        break;
+      }
       head_home(sc, d);
       start_phase(st, d, Phase::perceive, sc.perception_time);
+      break;
+    case Phase::change_layer:
+      // At the new layer: fly the leg planned for it, unless the map changed meanwhile.
+      set_layer(sc, st, d, d.layer);
+      if (d.plan_map != st.map_version) start_phase(st, d, Phase::perceive, 0);
+      else start_phase(st, d, Phase::cruise, 0);
       break;
     case Phase::land: {
       emit(st, EventType::returned, d.view.id, d.view.order, "", d.view.position);
@@ -150,7 +210,6 @@ void timed_phase_done(const ScenarioDef& sc, State& st, Drone& d) {
       if (d.order >= 0) st.orders[static_cast<std::size_t>(d.order)].m.energy_wh = d.energy_at_takeoff - d.view.battery_wh;
       d.order = -1;
       d.view.order.clear();
-      d.view.altitude = 0;
       start_phase(st, d, Phase::charging, 0);
       break;
     }

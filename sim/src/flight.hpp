@@ -10,10 +10,23 @@ inline constexpr double kDeliverSeconds = 2.0;     // s at the destination, on t
 inline constexpr double kColumnLookahead = 600.0;  // s: how far ahead a drone looks for a gap over its destination
 inline constexpr double kMaxHoldSeconds = 3.0;     // s stopped giving way: then it steps aside
 
+/// Seconds to move `height` m vertically from a hover to a hover at `rate`
+/// m/s with acceleration `a` m/s^2 (a trapezoidal profile; a triangle when short).
+double vertical_seconds(double height, double rate, double a);
+
 /// Enters phase p for `duration` s (0: until something else ends it). Only
 /// cruise and perceive are flown in the physics world; entering another phase
 /// takes the body out of it and stops it.
 void start_phase(State& st, Drone& d, Phase p, double duration);
+
+/// Enters vertical phase p (takeoff, descend, climb, land, change_layer),
+/// flown to altitude `z` m at the climb or descent rate.
+void start_vertical(State& st, Drone& d, Phase p, double z);
+
+/// One step of vertical flight toward d.z_target: vz accelerates at most by
+/// the drone's acceleration toward the climb or descent rate and slows in time
+/// to stop there. True once there (z on the target, vz = 0).
+bool climb_step(const ScenarioDef& sc, State& st, Drone& d);
 
 /// Puts the drone on cruise layer `layer`: its altitude and collision filter.
 void set_layer(const ScenarioDef& sc, State& st, Drone& d, int layer);
@@ -24,11 +37,14 @@ void fail(State& st, Drone& d, const std::string& why);
 
 /// Flight controller, one step: toward the next waypoint at cruise speed,
 /// slowing for the turn there (the sharper the deflection, the slower; the yaw
-/// rate bounds it), never overshooting, under the speed cap of giving way. A
-/// drone coming home takes the pad or hovers outside its surroundings.
+/// rate bounds it), never overshooting, under the speed cap of giving way
+/// (braking at most at brake_decel). A drone coming home takes the pad or
+/// brakes to a hover outside its surroundings. An escape leg changes the
+/// velocity vector by at most the acceleration a step.
 void fly(const ScenarioDef& sc, State& st, Drone& d);
 
-/// A timed phase ended (takeoff, perceive, descend, deliver, climb, land): the next one.
+/// A timed phase ended (perceive, deliver) or a vertical one reached its
+/// altitude (takeoff, descend, climb, land, change_layer): the next one.
 void timed_phase_done(const ScenarioDef& sc, State& st, Drone& d);
 
 }  // namespace autodrone::sim

@@ -49,24 +49,82 @@ void count_collisions(State& st, const std::vector<Contact>& contacts) {
   }
 }
 
-void check_separation(const ScenarioDef& sc, State& st) {
-  const double min_sep = 2 * sc.drone.radius + sc.clearance;
-  std::vector<std::pair<int, int>> close_now;
+namespace {
+
+// Pairs (drone, other) that hold now; those not in `before` began this step.
+template <class Emit>
+void count_begun(std::vector<std::pair<int, int>>& now, std::vector<std::pair<int, int>>& before, int& counter, Emit&& emit_one) {
+  std::sort(now.begin(), now.end());
+  now.erase(std::unique(now.begin(), now.end()), now.end());
+  for (const auto& p : now)
+    if (!std::binary_search(before.begin(), before.end(), p)) {
+      ++counter;
+      emit_one(p);
+    }
+  before = std::move(now);
+}
+
+// Distance from p to the axis-aligned box centred at c with half extents (hx, hy), m (0 inside).
+double box_gap(const Vec2& p, const Vec2& c, double hx, double hy) {
+  return std::hypot(std::max(0.0, std::abs(p.x() - c.x()) - hx), std::max(0.0, std::abs(p.y() - c.y()) - hy));
+}
+
+}  // namespace
+
+void check_conflicts(const ScenarioDef& sc, State& st) {
+  // Paths run at exactly the clearance from buildings; Box2D's single-precision
+  // positions stray from them by millimetres, which is not a loss.
+  constexpr double kPositionTolerance = 0.05;  // m
+  const double r = sc.drone.radius, sep = 2 * r + sc.clearance, keep = r + sc.clearance - kPositionTolerance;
+  auto airborne = [&](const Drone& d) { return active(d.view.phase) && d.view.altitude > 0; };
+  auto in_plane = [&](const Drone& d) { return st.physics.drone_enabled(d.view.id); };
+  std::vector<std::pair<int, int>> separated, touching, near_obstacle, hitting;
+  // Other is the moving obstacle's index, or -1 for the static obstacles.
   for (const Drone& a : st.drones) {
-    if (!st.physics.drone_enabled(a.view.id)) continue;
-    for_each_drone_near(st, a.view.position, min_sep, [&](const Drone& b) {
-      if (b.view.id <= a.view.id || !st.physics.drone_enabled(b.view.id) || a.layer != b.layer) return;
-      if ((a.view.position - b.view.position).norm() < min_sep) close_now.emplace_back(a.view.id, b.view.id);
+    if (!airborne(a)) continue;
+    for_each_drone_near(st, a.view.position, sep, [&](const Drone& b) {
+      if (b.view.id <= a.view.id || !airborne(b)) return;
+      const double h = (a.view.position - b.view.position).norm(), v = std::abs(a.view.altitude - b.view.altitude);
+      if (h < sep && v < sc.vertical_separation) separated.emplace_back(a.view.id, b.view.id);
+      const bool box2d_sees = in_plane(a) && in_plane(b) && a.layer == b.layer;
+      if (!box2d_sees && h < 2 * r && v < 2 * r) touching.emplace_back(a.view.id, b.view.id);
+    });
+    // The buildings: the blocked cells within reach, taller than the drone.
+    const planner::Grid& g = st.truth;
+    const double c = g.cell_size();
+    const Vec2 p = a.view.position;
+    double gap = std::numeric_limits<double>::infinity();
+    for (int y = static_cast<int>(std::floor((p.y() - keep) / c)); y <= static_cast<int>(std::floor((p.y() + keep) / c)); ++y)
+      for (int x = static_cast<int>(std::floor((p.x() - keep) / c)); x <= static_cast<int>(std::floor((p.x() + keep) / c)); ++x)
+        if (g.inside(x, y) && g.blocked(x, y) && g.obstacle_height(x, y) > a.view.altitude)
+          gap = std::min(gap, box_gap(p, Vec2((x + 0.5) * c, (y + 0.5) * c), c / 2, c / 2));
+    if (gap < keep) near_obstacle.emplace_back(a.view.id, -1);
+    if (gap < r && !in_plane(a)) hitting.emplace_back(a.view.id, -1);
+  }
+  for (std::size_t k = 0; k < st.moving.size(); ++k) {
+    const Moving& m = st.moving[k];
+    const double hx = m.def.width / 2, hy = m.def.depth / 2;
+    for_each_drone_near(st, m.pos, std::hypot(hx, hy) + keep, [&](const Drone& a) {
+      if (!airborne(a) || a.view.altitude >= m.def.height) return;
+      const double gap = box_gap(a.view.position, m.pos, hx, hy);
+      if (gap < keep) near_obstacle.emplace_back(a.view.id, static_cast<int>(k));
+      if (gap < r && !in_plane(a)) hitting.emplace_back(a.view.id, static_cast<int>(k));
     });
   }
-  std::sort(close_now.begin(), close_now.end());
-  for (auto [i, j] : close_now)
-    if (!std::binary_search(st.separated.begin(), st.separated.end(), std::make_pair(i, j))) {
-      ++st.counters.separation_losses;
-      const Drone& a = st.drones[static_cast<std::size_t>(i)];
-      emit(st, EventType::separation_lost, i, a.view.order, "with drone " + std::to_string(j), a.view.position);
-    }
-  st.separated = std::move(close_now);
+  auto obstacle_name = [&](int k) { return k < 0 ? std::string("with an obstacle") : "with moving obstacle " + st.moving[static_cast<std::size_t>(k)].def.name; };
+  auto at = [&](int id) -> const Drone& { return st.drones[static_cast<std::size_t>(id)]; };
+  count_begun(separated, st.separated, st.counters.separation_losses, [&](const std::pair<int, int>& q) {
+    emit(st, EventType::separation_lost, q.first, at(q.first).view.order, "with drone " + std::to_string(q.second), at(q.first).view.position);
+  });
+  count_begun(near_obstacle, st.near_obstacle, st.counters.separation_losses, [&](const std::pair<int, int>& q) {
+    emit(st, EventType::separation_lost, q.first, at(q.first).view.order, obstacle_name(q.second), at(q.first).view.position);
+  });
+  count_begun(touching, st.touching, st.counters.collisions, [&](const std::pair<int, int>& q) {
+    emit(st, EventType::collision, q.first, at(q.first).view.order, "with drone " + std::to_string(q.second) + " (3D)", at(q.first).view.position);
+  });
+  count_begun(hitting, st.hitting, st.counters.collisions, [&](const std::pair<int, int>& q) {
+    emit(st, EventType::collision, q.first, at(q.first).view.order, obstacle_name(q.second) + " (3D)", at(q.first).view.position);
+  });
 }
 
 JourneyMetrics record_journey(const ScenarioDef& sc, State& st, const Drone& d, const Vec2& from, const Vec2& to) {
@@ -134,6 +192,11 @@ Metrics full_metrics(const State& st) {
     }
     m.per_order.push_back(o.m);
   }
+  std::vector<double> ratios;
+  for (const OrderMetrics& o : m.per_order)
+    if (o.delivered) ratios.push_back(o.greedy_ratio);
+  m.greedy_ratio_p50 = percentile(ratios, 0.5);
+  m.greedy_ratio_p95 = percentile(ratios, 0.95);
   m.on_time_rate = m.delivered ? static_cast<double>(on_time) / m.delivered : 1.0;
   m.greedy_ratio_mean = m.delivered ? ratio_sum / m.delivered : 0.0;
   m.deliveries_per_hour = st.now > 0 ? m.delivered * 3600.0 / st.now : 0.0;

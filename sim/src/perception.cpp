@@ -39,10 +39,16 @@ std::pair<int, int> disc_row(const ScenarioDef& sc, const WindowCells& wc, const
 
 Vec2 drone_position_after(const ScenarioDef& sc, const Drone& o, double t) {
   if (o.view.phase != Phase::cruise || o.next_index >= o.waypoints.size()) return o.view.position;
-  const double v0 = o.view.velocity.norm(), vc = std::isfinite(o.speed_cap) ? v0 : sc.drone.cruise_speed, a = sc.drone.acceleration;
+  // It speeds up to cruise, or, giving way or braking, slows to its cap at the braking rate.
+  const double v0 = o.view.velocity.norm(), a = sc.drone.acceleration;
+  const double vc = std::isfinite(o.speed_cap) ? std::min(o.speed_cap, v0) : sc.drone.cruise_speed;
   double left;
-  if (v0 >= vc) left = v0 * t;
-  else {
+  if (v0 > vc) {
+    const double bd = 2 * a, tc = (v0 - vc) / bd;
+    left = t <= tc ? v0 * t - 0.5 * bd * t * t : v0 * tc - 0.5 * bd * tc * tc + vc * (t - tc);
+  } else if (v0 == vc) {
+    left = v0 * t;
+  } else {
     const double tc = (vc - v0) / a;
     left = t <= tc ? v0 * t + 0.5 * a * t * t : v0 * tc + 0.5 * a * tc * tc + vc * (t - tc);
   }
@@ -76,9 +82,9 @@ const std::vector<Mover>& movers_for(const ScenarioDef& sc, const State& st, con
     // were they columns, the pad's holder could never reach it.)
     const Phase ph = o.view.phase;
     const bool enabled = st.physics.drone_enabled(o.view.id);
-    const bool vertical = ph == Phase::takeoff || ph == Phase::land || ph == Phase::descend || ph == Phase::deliver || ph == Phase::climb ||
-                          (enabled && o.over_base && st.pad_owner[static_cast<std::size_t>(o.view.base)] == o.view.id);
-    if ((enabled && o.view.altitude == altitude) || vertical)
+    const bool column = sim::vertical(ph) || ph == Phase::deliver ||
+                        (enabled && o.over_base && st.pad_owner[static_cast<std::size_t>(o.view.base)] == o.view.id);
+    if ((enabled && o.view.altitude == altitude) || column)
       out.push_back({o.view.position, o.view.velocity, sc.drone.radius, sc.drone.radius, o.view.velocity.norm(), &o});
   });
   return out;

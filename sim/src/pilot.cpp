@@ -36,11 +36,19 @@ planner::PlannerDef window_planner_def(const ScenarioDef& sc) {
   return def;
 }
 
-// A layer d may take at this stop: its own, or one it is not stuck on and
-// no other drone holds here.
+// A layer d may take at this stop: its own, or one it is not stuck on where
+// no other drone holds here, and no moving obstacle crosses the column the
+// change of altitude climbs or descends through while it does.
 bool layer_open(const ScenarioDef& sc, const State& st, const Drone& d, std::size_t layer) {
   if (!can_start(sc, st, d, sc.layers[layer])) return false;
-  return static_cast<int>(layer) == d.layer || !layer_taken_here(sc, st, d, layer);
+  if (sc.layers[layer] == d.view.altitude || !sc.avoidance) return true;
+  const double dz = sc.layers[layer] - d.view.altitude;
+  const double change_s = vertical_seconds(std::abs(dz), dz > 0 ? sc.drone.climb_rate : sc.drone.descent_rate, sc.drone.acceleration);
+  const double lo = std::min(sc.layers[layer], d.view.altitude), hi = std::max(sc.layers[layer], d.view.altitude);
+  // Every layer it passes on the way, the new one included, must be free here.
+  for (std::size_t k = 0; k < sc.layers.size(); ++k)
+    if (sc.layers[k] >= lo && sc.layers[k] <= hi && static_cast<int>(k) != d.layer && layer_taken_here(sc, st, d, k)) return false;
+  return column_clear(sc, st, d, change_s, lo);
 }
 
 LegPlan failed(std::uint32_t bits, std::string planner_reason = {}) {
@@ -60,7 +68,7 @@ std::string LegStatus::reason() const {
 }
 
 LegPlan greedy_leg(const ScenarioDef& sc, State& st, const Drone& d, double altitude) {
-  const Window w = perceive(sc, st, d, altitude);
+  const Window w = perceive(sc, st, d, altitude, sc.avoidance);
   planner::Planner pl(w.grid, window_planner_def(sc));
   const Vec2 s = d.view.position - w.origin;
   const double R = sc.perception_radius, p = w.grid.cell_size();
@@ -200,7 +208,7 @@ LegPlan leg_toward_goal(const ScenarioDef& sc, State& st, Drone& d, std::size_t 
     to_goal = false;
     break;
   }
-  const Window w = perceive(sc, st, d, sc.layers[layer], true);
+  const Window w = perceive(sc, st, d, sc.layers[layer], sc.avoidance);
   planner::Planner pl(w.grid, window_planner_def(sc));
   planner::PlanResult leg = timed_plan(st, pl, d.view.position - w.origin, exit - w.origin);
   for (Vec2& v : leg.waypoints) v += w.origin;
@@ -230,26 +238,29 @@ double wait_seconds(const ScenarioDef& sc, const Drone& d) { return sc.perceptio
 void perceive_and_plan(const ScenarioDef& sc, State& st, Drone& d) {
   // A mover about to reach it comes first: the planner keeps the drone's own
   // surroundings open (it must be able to start), so it would not steer clear.
-  if (st.physics.drone_enabled(d.view.id) && hover_threatened(sc, st, d) && evade(sc, st, d)) return;
+  if (sc.avoidance && st.physics.drone_enabled(d.view.id) && hover_threatened(sc, st, d) && evade(sc, st, d)) return;
   const double clock_at_start = st.planner_clock.leg_us;
   if (d.outbound && must_turn_back(sc, st, d)) turn_back(sc, st, d, "battery low: returning to base");
   const std::vector<int> counts = remember(sc, st, d);
   int layer = d.layer;
+  const double cell = st.truth.cell_size() / st.refine;
   if (sc.layer_by_fewest_cells) {
-    // The paper's heuristic: the altitude whose window has the fewest obstacle cells.
-    int best_cells = -1;
+    // The paper's heuristic: the altitude whose window has the fewest obstacle
+    // cells, a change of altitude counted as the cells of flight its energy buys.
+    double best = std::numeric_limits<double>::infinity();
     for (std::size_t k = 0; k < sc.layers.size(); ++k) {
       if (!layer_open(sc, st, d, k)) continue;  // stuck there, or another drone is there
-      if (best_cells < 0 || counts[k] < best_cells) { best_cells = counts[k]; layer = static_cast<int>(k); }
+      const double score = counts[k] + altitude_change_m(sc, mass(sc, d), sc.layers[k] - d.view.altitude) / cell;
+      if (score < best) { best = score; layer = static_cast<int>(k); }
     }
   } else {
-    // The alternative: the shortest way on every layer, with the climb.
+    // The alternative: the shortest way on every layer, the change of altitude counted as flight.
     double best = std::numeric_limits<double>::infinity();
     for (std::size_t k = 0; k < sc.layers.size(); ++k) {
       if (!layer_open(sc, st, d, k)) continue;
       const planner::PlanResult r = timed_plan(st, memory(sc, st, d, k), d.view.position, d.goal);
       if (!r.found()) continue;
-      const double len = r.length + std::abs(sc.layers[k] - d.view.altitude) * sc.drone.cruise_speed / sc.drone.climb_rate;
+      const double len = r.length + altitude_change_m(sc, mass(sc, d), sc.layers[k] - d.view.altitude);
       if (len < best) { best = len; layer = static_cast<int>(k); }
     }
   }
@@ -271,11 +282,12 @@ void perceive_and_plan(const ScenarioDef& sc, State& st, Drone& d) {
     take(leg_toward_goal(sc, st, d, static_cast<std::size_t>(layer)));
     here = plan.route_m;
   }
-  if (static_ok && d.outbound && (d.goal - d.view.position).norm() <= sc.perception_radius) {
+  if (sc.avoidance && static_ok && d.outbound && (d.goal - d.view.position).norm() <= sc.perception_radius) {
     // Movers are in the way, the destination in sight: if no gap ever opens
     // over it for the way down and up, waiting for one is pointless.
-    const double alt = sc.layers[static_cast<std::size_t>(layer)];
-    if (!column_clear_from(sc, st, d.goal, alt / sc.drone.descent_rate + kDeliverSeconds + alt / sc.drone.climb_rate, kColumnLookahead)) {
+    const double alt = sc.layers[static_cast<std::size_t>(layer)], a = sc.drone.acceleration;
+    const double vertical = vertical_seconds(alt, sc.drone.descent_rate, a) + kDeliverSeconds + vertical_seconds(alt, sc.drone.climb_rate, a);
+    if (!column_clear_from(sc, st, d.goal, vertical, kColumnLookahead)) {
       turn_back(sc, st, d, "the way down to the destination is never clear of moving obstacles");
       take(leg_toward_goal(sc, st, d, static_cast<std::size_t>(layer)));
       here = plan.route_m;
@@ -295,7 +307,7 @@ void perceive_and_plan(const ScenarioDef& sc, State& st, Drone& d) {
       if (static_cast<int>(k) != layer && layer_open(sc, st, d, k)) order.push_back(k);
     std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return counts[a] < counts[b]; });
     for (std::size_t k : order) {
-      const double climb_m = std::abs(sc.layers[k] - d.view.altitude) * sc.drone.cruise_speed / sc.drone.climb_rate;
+      const double climb_m = altitude_change_m(sc, mass(sc, d), sc.layers[k] - d.view.altitude);
       const double waiting_m = sc.drone.cruise_speed * wait_seconds(sc, d) * (d.waits + 1);
       LegPlan other = leg_toward_goal(sc, st, d, k);
       if (!other.status.succeeded() || other.status.has(LegStatus::movers_only) || !(other.route_m + climb_m <= 1.2 * here + waiting_m)) continue;
@@ -306,7 +318,9 @@ void perceive_and_plan(const ScenarioDef& sc, State& st, Drone& d) {
       break;
     }
   }
-  if (static_ok && d.waits < kMaxWaits) {
+  // On the way home into its reserve, it no longer waits for movers: a longer way round beats hovering the battery down.
+  const bool low = !d.outbound && d.view.battery_wh < sc.drone.reserve * sc.drone.battery_wh;
+  if (static_ok && d.waits < kMaxWaits && !(low && plan.status.succeeded())) {
     // Blocked, or sent far round, only by where movers may be: hover and
     // look again rather than wander off.
     ++d.waits;
@@ -335,20 +349,27 @@ void perceive_and_plan(const ScenarioDef& sc, State& st, Drone& d) {
     plan = std::move(greedy);
   }
   ++st.layer_choices[static_cast<std::size_t>(layer)];
-  if (layer != d.layer || d.view.altitude != sc.layers[static_cast<std::size_t>(layer)]) {
-    char buf[64];
-    std::snprintf(buf, sizeof buf, "%.1f m -> %.1f m", d.view.altitude, sc.layers[static_cast<std::size_t>(layer)]);
-    if (d.view.altitude > 0) emit(st, EventType::altitude_changed, d.view.id, d.view.order, buf, d.view.position);
-    set_layer(sc, st, d, layer);
-  }
   ++d.replans;
   d.waits = 0;
   d.final_leg = plan.status.has(LegStatus::to_goal);
   d.waypoints = std::move(plan.waypoints);
   d.plan_us = st.planner_clock.leg_us - clock_at_start;
+  d.plan_map = st.map_version;
   ++d.plan_version;
   d.next_index = 1;
   emit(st, EventType::replanned, d.view.id, d.view.order, d.final_leg ? "to goal" : "to stop", d.waypoints.back());
+  const double z = sc.layers[static_cast<std::size_t>(layer)];
+  if (z != d.view.altitude) {
+    // The paper's rule: altitude changes only at a stop. It climbs or
+    // descends there, then flies the leg planned for the new layer.
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%.1f m -> %.1f m", d.view.altitude, z);
+    emit(st, EventType::altitude_changed, d.view.id, d.view.order, buf, d.view.position);
+    d.layer = layer;
+    start_vertical(st, d, Phase::change_layer, z);
+    return;
+  }
+  set_layer(sc, st, d, layer);
   start_phase(st, d, Phase::cruise, 0);
 }
 

@@ -245,6 +245,12 @@ bool read_layer_choice(const Field& f) {
   return c == "fewest_cells";
 }
 
+bool read_traffic(const Field& f) {
+  const std::string t = f.text();
+  if (t != "avoid" && t != "none") f.fail("expected avoid or none");
+  return t == "avoid";
+}
+
 bool read_memory(const Field& f) {
   const std::string m = f.text();
   if (m != "drone" && m != "fleet") f.fail("expected drone or fleet");
@@ -367,7 +373,7 @@ ScenarioDef parse_scenario(const std::string& text, const std::string& source, c
   }
   const Field top{root, "", &source};
   top.expect_map({"name", "seed", "step_hz", "end_time", "world", "map", "bases", "drone", "perception", "layers", "layer_choice",
-                  "clearance", "memory", "orders", "order_stream", "moving_obstacles", "events", "expect"});
+                  "clearance", "memory", "traffic", "vertical_separation", "orders", "order_stream", "moving_obstacles", "events", "expect"});
   ScenarioDef s;
   s.source = source;
   // The scalars, then the sections in the order they depend on each other
@@ -384,6 +390,8 @@ ScenarioDef parse_scenario(const std::string& text, const std::string& source, c
   if (top.has("layer_choice")) s.layer_by_fewest_cells = read_layer_choice(top["layer_choice"]);
   s.clearance = top.number_or("clearance", s.clearance, 0.0, 100);
   if (top.has("memory")) s.fleet_memory = read_memory(top["memory"]);
+  if (top.has("traffic")) s.avoidance = read_traffic(top["traffic"]);
+  s.vertical_separation = top.number_or("vertical_separation", s.vertical_separation, 0.0, 1000);
   OrderIds ids;
   if (top.has("orders")) read_orders(top["orders"], s, ids);
   if (top.has("order_stream")) s.order_stream = read_order_stream(top["order_stream"]);

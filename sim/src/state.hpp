@@ -45,7 +45,9 @@ struct Order {
 struct Drone {
   DroneView view;
   int layer = 0;
-  double phase_until = 0;          // s: end of a timed phase (takeoff, perceive, ...)
+  double phase_until = 0;          // s: end of a timed phase (perceive, deliver), or the earliest end of a vertical one
+  double z_target = 0;             // m: where a vertical phase ends
+  bool braking = false;            // braking along its leg for a threat ahead, then it looks again
   int order = -1;                  // index into State::orders
   bool outbound = false;           // flying to the destination (else home)
   Vec2 goal{0, 0};
@@ -76,6 +78,7 @@ struct Drone {
   double energy_at_takeoff = 0;    // Wh
   double busy_time = 0;            // s away from idle and charging
   double plan_us = 0;              // planner wall time spent making the current leg
+  std::uint64_t plan_map = 0;      // the static map's version the current leg was planned on
   std::uint64_t plan_version = 0;  // increments whenever the leg changes
 };
 
@@ -141,7 +144,11 @@ struct State {
 
   // Accounting.
   Counters counters;
-  std::vector<std::pair<int, int>> separated;  // pairs of drones too close now, sorted
+  // What the 3D accounting found last step, sorted (a conflict counts as it begins).
+  std::vector<std::pair<int, int>> separated;      // drone pairs too close
+  std::vector<std::pair<int, int>> touching;       // drone pairs colliding where Box2D cannot see them
+  std::vector<std::pair<int, int>> near_obstacle;  // (drone, moving obstacle or -1 for a building) within the clearance
+  std::vector<std::pair<int, int>> hitting;        // (drone, moving obstacle or -1) colliding where Box2D cannot see it
   std::vector<int> layer_choices;              // legs planned on each layer
   std::map<std::string, int> replans_by_reason;
   std::vector<JourneyMetrics> journeys;

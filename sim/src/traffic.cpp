@@ -23,34 +23,74 @@ void mark_over_base(const ScenarioDef& sc, State& st) {
     });
 }
 
-bool threatened(const ScenarioDef& sc, const State& st, const Drone& d) {
-  const std::vector<Mover>& movers = movers_for(sc, st, d, d.view.altitude, 2 * 3.0 * sc.drone.cruise_speed + 10);
+namespace {
+
+// Whether the drone, moving along its leg as far as distance(t) m at time t
+// (then hovering where it is), meets a mover's predicted position within
+// `horizon` s. The mover is taken where perception predicted it could be,
+// shrunk to its core: the check fires when a mover leaves its predicted track
+// (or the drone falls behind its own), not for what the plan already avoided.
+template <class Distance>
+bool path_meets_mover(const ScenarioDef& sc, const State& st, const Drone& d, double horizon, double reach_speed, Distance&& distance) {
+  const std::vector<Mover>& movers = movers_for(sc, st, d, d.view.altitude, 2 * 4.0 * sc.drone.cruise_speed + 10);
   if (movers.empty()) return false;
-  // Points of the path over the next 3 s, at 0.25 s intervals, at cruise speed.
-  const double v = sc.drone.cruise_speed, step_t = 0.25;
+  constexpr double step_t = 0.25;
   Vec2 at = d.view.position;
   std::size_t k = d.next_index;
-  // Past the end of the leg it hovers there (at a stop it waits in place).
-  for (double t = step_t; t <= 3.0; t += step_t) {
-    double left = v * step_t;
+  double done = 0;  // m along the leg
+  for (double t = step_t; t <= horizon; t += step_t) {
+    double left = distance(t) - done;
+    done += left;
     while (k < d.waypoints.size() && left > 0) {
       const double len = (d.waypoints[k] - at).norm();
       if (len <= left) { left -= len; at = d.waypoints[k]; ++k; }
       else { at += (d.waypoints[k] - at) * (left / len); left = 0; }
     }
     for (const Mover& m : movers) {
-      // Too far to meet the path in these 3 s (a drone may speed up to
-      // cruise): skip the prediction.
-      const double reach = (v + (m.drone ? sc.drone.cruise_speed : m.speed)) * 3.0 + m.hx + m.hy + 2 * (sc.drone.radius + sc.clearance + 0.3 * m.speed);
+      // Too far to meet the path in time: skip the prediction.
+      const double reach = (reach_speed + (m.drone ? sc.drone.cruise_speed : m.speed)) * horizon + m.hx + m.hy +
+                           2 * (sc.drone.radius + sc.clearance + 0.3 * m.speed);
       if ((m.pos - d.view.position).norm() > reach) continue;
-      // Where perception predicted it could be then, shrunk to its core: the
-      // check fires only when a mover leaves its predicted track.
       const Vec2 c = mover_position_after(sc, m, t);
       const double grow = sc.drone.radius + sc.clearance + 0.1 * m.speed * t;
       if (std::abs(at.x() - c.x()) < m.hx + grow && std::abs(at.y() - c.y()) < m.hy + grow) return true;
     }
   }
   return false;
+}
+
+}  // namespace
+
+bool threatened(const ScenarioDef& sc, const State& st, const Drone& d) {
+  // As the controller flies it: from its speed, speeding up to cruise, and
+  // slowing to stop at the leg's end (turns aside). Over 3 s, or the time it
+  // needs to brake to a stop plus a second, if longer.
+  const double v0 = d.view.velocity.norm(), a = sc.drone.acceleration, vmax = sc.drone.cruise_speed;
+  const double horizon = std::max(3.0, v0 / brake_decel(sc) + 1.0);
+  double length = 0;  // of the leg from where the drone is
+  Vec2 at = d.view.position;
+  for (std::size_t k = d.next_index; k < d.waypoints.size(); ++k) length += (d.waypoints[k] - at).norm(), at = d.waypoints[k];
+  constexpr double kSub = 0.05;
+  std::vector<double> along;  // m flown after each kSub
+  along.reserve(static_cast<std::size_t>(horizon / kSub) + 2);
+  double s = 0, v = v0;
+  for (double t = 0; t <= horizon + kSub; t += kSub) {
+    v = std::min({vmax, v + a * kSub, std::sqrt(2 * a * std::max(0.0, length - s))});
+    s = std::min(length, s + v * kSub);
+    along.push_back(s);
+  }
+  return path_meets_mover(sc, st, d, horizon, vmax, [&](double t) {
+    return along[std::min(along.size() - 1, static_cast<std::size_t>(std::lround(t / kSub)) - 1)];
+  });
+}
+
+bool braking_meets_mover(const ScenarioDef& sc, const State& st, const Drone& d) {
+  // Braking at brake_decel from its speed, then hovering there for 3 s.
+  const double v0 = d.view.velocity.norm(), bd = brake_decel(sc), stop_t = v0 / bd;
+  return path_meets_mover(sc, st, d, stop_t + 3.0, v0, [&](double t) {
+    const double tt = std::min(t, stop_t);
+    return v0 * tt - 0.5 * bd * tt * tt;
+  });
 }
 
 bool hover_threatened(const ScenarioDef& sc, const State& st, const Drone& d) {
@@ -86,27 +126,51 @@ bool evade(const ScenarioDef& sc, State& st, Drone& d, const char* why) {
   for (const Mover& m : ms)
     if (m.drone)
       for (int i = 0; i < kSamples; ++i) traj.push_back(drone_position_after(sc, *m.drone, i * kStep));
+  // The manoeuvre toward a candidate point q, as the flight controller flies
+  // it: from the current velocity, its velocity turning toward q at most at
+  // brake_decel, at most cruise speed, slowing to stop at q, then hovering.
+  // Sampled every kSub s; every sample must lie in the free space.
+  constexpr double kSub = 0.05;
+  constexpr int kSubs = static_cast<int>(kStep / kSub + 0.5);
+  const Vec2 v0 = d.view.velocity;
+  std::vector<Vec2> path(kSamples);
   for (double dist : {2 * r + 6, 2 * r + 14})
     for (int k = 0; k < 16; ++k) {
       const double ang = 2 * std::numbers::pi * k / 16;
       const Vec2 dir(std::cos(ang), std::sin(ang)), q = d.view.position + dist * dir;
       const std::vector<Vec2> seg{d.view.position - w.origin, q - w.origin};
       if (!planner::path_is_free(free_space, seg, true)) continue;
-      // The closest the manoeuvre comes to any mover over the next 8 s: the
-      // drone accelerates along the leg, then hovers at its end.
+      Vec2 at = d.view.position, vel = v0;
+      bool free = true;
+      path[0] = at;
+      for (int i = 1; i < kSamples && free; ++i)
+        for (int sub = 0; sub < kSubs && free; ++sub) {
+          const Vec2 to = q - at;
+          const double left = to.norm();
+          const Vec2 want = left > 1e-9 ? to / left * std::min(vmax, std::sqrt(2 * a * left)) : Vec2(0, 0);
+          const Vec2 change = want - vel;
+          const double most = brake_decel(sc) * kSub;
+          vel += change.norm() > most ? Vec2(change * (most / change.norm())) : change;
+          at += vel * kSub;
+          const Vec2 l = at - w.origin;
+          const int cx = static_cast<int>(std::floor(l.x() / w.grid.cell_size())), cy = static_cast<int>(std::floor(l.y() / w.grid.cell_size()));
+          free = free_space.inside(cx, cy) && !free_space.blocked(cx, cy);
+          if (sub == kSubs - 1) path[static_cast<std::size_t>(i)] = at;
+        }
+      if (!free) continue;
+      // The closest the manoeuvre comes to any mover over the next 8 s.
       double worst = std::numeric_limits<double>::infinity(), closest_drone = std::numeric_limits<double>::infinity();
       for (int i = 0; i < kSamples; ++i) {
         const double t = i * kStep;
-        const double travelled = std::min(dist, t < vmax / a ? 0.5 * a * t * t : vmax * vmax / (2 * a) + vmax * (t - vmax / a));
-        const Vec2 at = d.view.position + travelled * dir;
+        const Vec2 at_t = path[static_cast<std::size_t>(i)];
         std::size_t n = 0;  // index of the drone's samples in traj
         for (const Mover& m : ms) {
           const Vec2 c = m.drone ? traj[n * kSamples + static_cast<std::size_t>(i)] : mover_position_after(sc, m, t);
-          const double gx = std::max(0.0, std::abs(at.x() - c.x()) - m.hx), gy = std::max(0.0, std::abs(at.y() - c.y()) - m.hy);
+          const double gx = std::max(0.0, std::abs(at_t.x() - c.x()) - m.hx), gy = std::max(0.0, std::abs(at_t.y() - c.y()) - m.hy);
           worst = std::min(worst, std::hypot(gx, gy) - r);
           if (!m.drone) continue;
           if (i > 0)
-            for (int j = 0; j <= i; ++j) closest_drone = std::min(closest_drone, (at - traj[n * kSamples + static_cast<std::size_t>(j)]).norm());
+            for (int j = 0; j <= i; ++j) closest_drone = std::min(closest_drone, (at_t - traj[n * kSamples + static_cast<std::size_t>(j)]).norm());
           ++n;
         }
       }
@@ -189,7 +253,9 @@ void give_way(const ScenarioDef& sc, State& st, Drone& d) {
 }
 
 bool layer_taken_here(const ScenarioDef& sc, const State& st, const Drone& d, std::size_t layer) {
-  const double guard = 2 * (sc.drone.radius + sc.clearance) + 2.0, horizon = 4.0;
+  const double dz = sc.layers[layer] - d.view.altitude;
+  const double change_s = vertical_seconds(std::abs(dz), dz > 0 ? sc.drone.climb_rate : sc.drone.descent_rate, sc.drone.acceleration);
+  const double guard = 2 * (sc.drone.radius + sc.clearance) + 2.0, horizon = std::max(4.0, change_s);
   bool taken = false;
   // A moving obstacle taller than the layer that comes within the guard in
   // those seconds, along its route. (Any mover within its reach would be too
@@ -205,8 +271,21 @@ bool layer_taken_here(const ScenarioDef& sc, const State& st, const Drone& d, st
       if (std::abs(q.x() - c.x()) < hx && std::abs(q.y() - c.y()) < hy) return true;
     }
   }
+  const double z = sc.layers[layer];
   for_each_drone_near(st, d.view.position, guard + horizon * sc.drone.cruise_speed, [&](const Drone& o) {
-    if (taken || o.view.id == d.view.id || !st.physics.drone_enabled(o.view.id) || o.layer != static_cast<int>(layer)) return;
+    if (taken || o.view.id == d.view.id) return;
+    if (vertical(o.view.phase)) {
+      // Climbing or descending here through the layer (or to it): it holds
+      // the column. Two waiting at the top of their climbs beside each other
+      // go by id (a fixed right of way, so that neither waits for ever).
+      const bool waiting_on_top = o.view.altitude == o.z_target && vertical(d.view.phase) && d.view.altitude == d.z_target;
+      if (waiting_on_top && o.view.id > d.view.id) return;
+      const double lo = std::min(o.view.altitude, o.z_target) - sc.vertical_separation, hi = std::max(o.view.altitude, o.z_target) + sc.vertical_separation;
+      if (z >= lo && z <= hi && (o.view.position - d.view.position).norm() < guard) taken = true;
+      return;
+    }
+    // One hovering for a pad waits for d's takeoff to free it: it stays where it is.
+    if (!st.physics.drone_enabled(o.view.id) || o.layer != static_cast<int>(layer) || (o.holding_for_pad && o.view.velocity.norm() == 0)) return;
     const Vec2 rel = o.view.position - d.view.position, v = o.view.velocity;
     const double vv = v.squaredNorm(), t = vv > 0 ? std::clamp(-rel.dot(v) / vv, 0.0, horizon) : 0.0;
     if ((rel + v * t).norm() < guard) taken = true;
@@ -214,10 +293,11 @@ bool layer_taken_here(const ScenarioDef& sc, const State& st, const Drone& d, st
   return taken;
 }
 
-bool column_clear(const ScenarioDef& sc, const State& st, const Drone& d, double seconds) {
+bool column_clear(const ScenarioDef& sc, const State& st, const Drone& d, double seconds, double above) {
   const Vec2 c = d.view.position;
   const double margin = sc.drone.radius + sc.clearance + 1.0;
   for (const Moving& m : st.moving) {
+    if (m.def.height <= above) continue;
     const double hx = m.def.width / 2 + margin, hy = m.def.depth / 2 + margin;
     if ((m.pos - c).norm() > m.def.speed * seconds + std::hypot(hx, hy)) continue;  // cannot get there
     for (double t = 0; t <= seconds + 0.25; t += 0.25) {

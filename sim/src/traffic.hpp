@@ -22,12 +22,19 @@ void mark_over_base(const ScenarioDef& sc, State& st);
 /// its predicted track, meets the next 3 s of the cruising drone's path.
 bool threatened(const ScenarioDef& sc, const State& st, const Drone& d);
 
+/// Braking along its leg now (at brake_decel, then hovering 3 s where it
+/// stops), the cruising drone would meet a mover's predicted position: it
+/// would stop in the mover's way.
+bool braking_meets_mover(const ScenarioDef& sc, const State& st, const Drone& d);
+
 /// A mover will reach the hovering drone (perceiving, or waiting) within 3 s.
 bool hover_threatened(const ScenarioDef& sc, const State& st, const Drone& d);
 
 /// A short escape leg, free of static obstacles, in the direction that keeps
 /// farthest from the movers' predicted positions over the next 8 s (keeping
-/// the separation from drones first). False if there is none (not searched
+/// the separation from drones first). The manoeuvre is modelled as it is
+/// flown: from the drone's current velocity, turning at most at brake_decel,
+/// and every point of it in free space. False if there is none (not searched
 /// again for 1 s).
 bool evade(const ScenarioDef& sc, State& st, Drone& d, const char* why = "evading a moving obstacle");
 
@@ -39,13 +46,14 @@ bool evade(const ScenarioDef& sc, State& st, Drone& d, const char* why = "evadin
 void give_way(const ScenarioDef& sc, State& st, Drone& d);
 
 /// Another airborne drone is on `layer` next to d, or will pass it within the
-/// next 4 s, or a moving obstacle that reaches that high can get there: a
-/// drone changing to that layer at a stop would appear beside it.
+/// next 4 s (or the time the change of altitude there takes, if longer), or a
+/// moving obstacle that reaches that high can get there: a drone changing to
+/// that layer at a stop would appear beside it.
 bool layer_taken_here(const ScenarioDef& sc, const State& st, const Drone& d, std::size_t layer);
 
-/// No moving obstacle comes within the clearance (plus a metre) of the
-/// drone's column over the next `seconds`, following the published routes.
-bool column_clear(const ScenarioDef& sc, const State& st, const Drone& d, double seconds);
+/// No moving obstacle taller than `above` m comes within the clearance (plus a
+/// metre) of the drone's column over the next `seconds`, following the published routes.
+bool column_clear(const ScenarioDef& sc, const State& st, const Drone& d, double seconds, double above = 0);
 
 /// The earliest time (s from now, at most `lookahead`) from which no moving
 /// obstacle comes to the column over c for `seconds`, as column_clear checks

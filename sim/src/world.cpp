@@ -27,25 +27,42 @@ void index_airborne(const ScenarioDef& sc, State& st) {
 }
 
 // One drone's share of a step: the look-ahead checks (every 0.1 s, staggered
-// by drone id), giving way and flying while it cruises, or the end of a timed phase.
+// by drone id), braking, giving way and flying while it cruises, a step of
+// vertical flight, or the end of a timed phase. With `traffic: none` the
+// drone flies its plans blind.
 void step_drone(const ScenarioDef& sc, State& st, Drone& d, bool check) {
   const Phase ph = d.view.phase;
-  if (ph == Phase::cruise && d.holding_for_pad && check && hover_threatened(sc, st, d) && evade(sc, st, d)) {
+  check = check && sc.avoidance;
+  if (ph == Phase::cruise && d.braking) {
+    // Braking along its leg for a threat ahead; stopped, it looks again.
+    d.speed_cap = 0;
+    fly(sc, st, d);
+    const Vec2f v = st.physics.drone_velocity(d.view.id);
+    if (d.view.phase == Phase::cruise && v.x == 0 && v.y == 0) {
+      d.braking = false;
+      start_phase(st, d, Phase::perceive, d.ahead_streak >= 3 ? wait_seconds(sc, d) : 0.0);
+      st.physics.set_drone_enabled(d.view.id, true);
+    }
+    if (d.view.phase != Phase::cruise) d.braking = false;
+  } else if (ph == Phase::cruise && d.holding_for_pad && check && hover_threatened(sc, st, d) && evade(sc, st, d)) {
     // Hovering for the pad, it is a hovering drone: out of a mover's way.
     d.holding_for_pad = false;
   } else if (ph == Phase::cruise && !d.evading && check && threatened(sc, st, d)) {
-    st.physics.stop_drone(d.view.id);
     emit(st, EventType::replanned, d.view.id, d.view.order, "moving obstacle ahead", d.view.position);
-    // Replanned at once, unless the last few plans met the same threat
-    // straight away (the planner keeps the drone's surroundings open, so
-    // it can plan through a mover close by): then it hovers and looks later.
-    d.ahead_streak = st.now - d.last_ahead < 0.5 ? d.ahead_streak + 1 : 1;
+    // It brakes along its leg and replans once stopped, at once unless the
+    // last few plans met the same threat straight away (the planner keeps the
+    // drone's surroundings open, so it can plan through a mover close by):
+    // then it hovers and looks later. Braking would leave it in the mover's
+    // way: it escapes instead, if it can.
+    d.ahead_streak = st.now - d.last_ahead < 0.5 + sc.drone.cruise_speed / brake_decel(sc) ? d.ahead_streak + 1 : 1;
     d.last_ahead = st.now;
-    start_phase(st, d, Phase::perceive, d.ahead_streak >= 3 ? wait_seconds(sc, d) : 0.0);
-    st.physics.set_drone_enabled(d.view.id, true);
+    if (braking_meets_mover(sc, st, d) && evade(sc, st, d, "evading a moving obstacle ahead")) return;
+    d.braking = true;
+    d.speed_cap = 0;
+    fly(sc, st, d);
   } else if (ph == Phase::cruise) {
     // Re-checked every step while giving way, so that it goes on as soon as it may.
-    if (check || std::isfinite(d.speed_cap)) give_way(sc, st, d);
+    if (sc.avoidance && (check || std::isfinite(d.speed_cap))) give_way(sc, st, d);
     if (d.speed_cap > 0) d.held_since = -1;
     else if (d.held_since < 0) d.held_since = st.now;
     // Stopped for others for long: they may be waiting for it in turn
@@ -57,6 +74,8 @@ void step_drone(const ScenarioDef& sc, State& st, Drone& d, bool check) {
     fly(sc, st, d);
   } else if (ph == Phase::perceive && st.physics.drone_enabled(d.view.id) && check && hover_threatened(sc, st, d) && evade(sc, st, d)) {
     // moved out of the way; it perceives again where it stops
+  } else if (vertical(ph)) {
+    if (climb_step(sc, st, d) && st.now + 1e-9 >= d.phase_until) timed_phase_done(sc, st, d);
   } else if (active(ph) && st.now + 1e-9 >= d.phase_until) {
     timed_phase_done(sc, st, d);
   }
@@ -110,7 +129,7 @@ struct World::Impl {
     read_back(sc, st);
     assign_chargers(sc, st);
     index_airborne(sc, st);
-    check_separation(sc, st);
+    check_conflicts(sc, st);
     for (std::size_t i = 0; i < st.drones.size(); ++i) st.views[i] = st.drones[i].view;
   }
 
@@ -169,7 +188,8 @@ DronePlan World::plan(int drone) const {
   DronePlan p;
   p.planner_us = d.plan_us;
   p.version = d.plan_version;
-  if (d.view.phase == Phase::cruise) p.leg.assign(d.waypoints.begin(), d.waypoints.end());
+  if (d.view.phase == Phase::cruise || d.view.phase == Phase::change_layer) p.leg.assign(d.waypoints.begin(), d.waypoints.end());
+  p.altitude = impl_->sc.layers[static_cast<std::size_t>(d.layer)];
   p.stops = d.stops;
   p.goal = d.goal;
   p.to_goal = d.final_leg;

@@ -49,7 +49,7 @@ TEST(Scenario, MinimalFileHasDefaults) {
 TEST(Scenario, ErrorsNameFileLineColumnAndField) {
   std::string base = kMinimal;
   EXPECT_EQ(error_of(base + "bogus: 1\n"), "t.yaml:12:1: bogus: unknown field (expected one of: name, seed, step_hz, end_time, world, map, bases, "
-                                            "drone, perception, layers, layer_choice, clearance, memory, orders, order_stream, moving_obstacles, events, expect)");
+                                            "drone, perception, layers, layer_choice, clearance, memory, traffic, vertical_separation, orders, order_stream, moving_obstacles, events, expect)");
   EXPECT_EQ(error_of(base + "drone: {cruise_speed: fast}\n"), "t.yaml:12:23: drone.cruise_speed: expected a number, got 'fast'");
   EXPECT_EQ(error_of(base + "layers: [60, 30]\n"), "t.yaml:12:14: layers[1]: altitudes must increase");
   EXPECT_NE(error_of(base + "events:\n  - {time: 5}\n").find("t.yaml:13:5: events[0]: needs exactly one of"), std::string::npos);

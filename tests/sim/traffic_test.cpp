@@ -18,6 +18,7 @@ TEST(Traffic, AMoverOffItsTrackAheadIsAThreat) {
   Drone& d = test::put(sc, st, 0, {100, 20}, Phase::cruise);
   // Flying north across the crane's track, just ahead of it.
   test::give_leg(d, {{100, 20}, {100, 90}});
+  d.view.velocity = {0, 12};  // cruising: at (100, 44) in 2 s
   st.moving[0].pos = {104, 45};  // the crane comes to where the drone will be in 2 s
   st.moving[0].vel = {0, 0};
   EXPECT_TRUE(threatened(sc, st, d));

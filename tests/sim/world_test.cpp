@@ -65,6 +65,28 @@ map:
     - {box: [96, 56, 104, 100], height: 100}
 )";
 
+// One drone at (20, 50), one order to (100, 50) on an open 200 m x 100 m map, and the given crane (YAML).
+std::string crane_over_destination(const std::string& crane) {
+  return "world: {width: 200, height: 100, cell: 2}\nmap: {polygons: []}\nbases:\n  - {position: [20, 50], drones: 1}\n"
+         "perception: {radius: 60, time: 1}\nlayers: [30]\nmoving_obstacles:\n  - " + crane + "\norders:\n  - {id: a, to: [100, 50]}\n";
+}
+
+// 24 drones from four corner bases of a 160 m square, on a single layer, and `orders` orders everywhere.
+std::string dense_one_layer(int orders) {
+  return R"(
+seed: 5
+world: {width: 160, height: 160, cell: 2}
+map: {polygons: []}
+bases:
+  - {position: [20, 20], drones: 6}
+  - {position: [140, 140], drones: 6}
+  - {position: [20, 140], drones: 6}
+  - {position: [140, 20], drones: 6}
+perception: {radius: 60, time: 1}
+layers: [30]
+order_stream: {count: )" + std::to_string(orders) + ", rate_per_hour: 6000, payload: [0.2, 1.0]}\n";
+}
+
 }  // namespace
 
 TEST(World, SameScenarioSameEventLog) {
@@ -120,7 +142,7 @@ TEST(World, NeverPlansBeyondWhatItPerceived) {
       ASSERT_GE(plan.leg.size(), 2u);
       for (const sim::Vec2& p : plan.leg) ASSERT_LE((p - d.position).norm(), def.perception_radius + 1e-6);
       std::string why;
-      ASSERT_TRUE(ap::path_is_free(def.map.at_altitude(d.altitude), plan.leg, true, &why)) << why;
+      ASSERT_TRUE(ap::path_is_free(def.map.at_altitude(plan.altitude), plan.leg, true, &why)) << why;
       ++legs;
     }
   }
@@ -312,19 +334,7 @@ TEST(World, DenseTrafficOnOneLayerKeepsSeparation) {
   // 24 drones from four corner bases on a single layer, orders everywhere: the
   // ways cross all the time. Drones give way by a fixed right of way, wait for
   // one another where the way is taken, and none is given up for it.
-  sim::World w(scenario(R"(
-seed: 5
-world: {width: 160, height: 160, cell: 2}
-map: {polygons: []}
-bases:
-  - {position: [20, 20], drones: 6}
-  - {position: [140, 140], drones: 6}
-  - {position: [20, 140], drones: 6}
-  - {position: [140, 20], drones: 6}
-perception: {radius: 60, time: 1}
-layers: [30]
-order_stream: {count: 150, rate_per_hour: 6000, payload: [0.2, 1.0]}
-)"));
+  sim::World w(scenario(dense_one_layer(150)));
   const std::string log = run(w);
   const sim::Metrics m = w.metrics();
   EXPECT_EQ(m.delivered, 150);
@@ -445,18 +455,7 @@ TEST(World, GivesUpADestinationNoGapEverOpensOver) {
   // down.
   for (const char* crane : {"{size: [4, 16], height: 100, route: [[100, 20], [100, 80]], speed: 1.5}",
                             "{size: [20, 20], height: 100, route: [[100, 45], [100, 55]], speed: 1}"}) {
-    sim::World w(scenario(std::string(R"(
-world: {width: 200, height: 100, cell: 2}
-map: {polygons: []}
-bases:
-  - {position: [20, 50], drones: 1}
-perception: {radius: 60, time: 1}
-layers: [30]
-moving_obstacles:
-  - )") + crane + R"(
-orders:
-  - {id: a, to: [100, 50]}
-)"));
+    sim::World w(scenario(crane_over_destination(crane)));
     const std::string log = run(w);
     const sim::Metrics m = w.metrics();
     EXPECT_EQ(m.delivered, 0) << crane;
@@ -481,4 +480,63 @@ TEST(World, MaxFailuresCountsOnlyDronesThatFailedOnTheirOwn) {
   const std::vector<std::string> failed = sim::check_expectations(w.scenario().expect, m);
   ASSERT_EQ(failed.size(), 1u);
   EXPECT_EQ(failed[0], "max_failures: 1 drones failed on their own");
+}
+
+TEST(World, WithoutAvoidanceTheCountersFire) {
+  // The dense world above with `traffic: none`: drones fly their plans blind,
+  // and the accounting, which does not depend on the avoidance, sees them meet.
+  sim::World w(scenario(dense_one_layer(60) + "traffic: none\n"));
+  const std::string log = run(w);
+  const sim::Metrics m = w.metrics();
+  EXPECT_GT(m.collisions, 0);
+  EXPECT_GT(m.separation_losses, 0);
+  EXPECT_NE(log.find("\"type\":\"collision\""), std::string::npos);
+  EXPECT_NE(log.find("\"type\":\"separation_lost\""), std::string::npos);
+}
+
+TEST(World, ADescentIntoAMoversPathIsCountedIn3D) {
+  // A crane sweeps across the destination's column while the drone goes down:
+  // with avoidance the drone waits for a gap; without, the 3D check counts the
+  // loss of separation and the collision that Box2D, out of the plane, cannot see.
+  const std::string world = crane_over_destination("{name: crane, size: [4, 4], height: 50, route: [[100, 2], [100, 98]], speed: 1.2}");
+  for (const char* traffic : {"avoid", "none"}) {
+    sim::World w(scenario(world + "traffic: " + traffic + "\n"));
+    const std::string log = run(w);
+    const sim::Metrics m = w.metrics();
+    EXPECT_EQ(m.delivered, 1) << traffic;
+    if (std::string(traffic) == "avoid") {
+      EXPECT_EQ(m.collisions, 0);
+      EXPECT_EQ(m.separation_losses, 0);
+    } else {
+      EXPECT_GT(m.separation_losses, 0);
+      EXPECT_NE(log.find("with moving obstacle crane (3D)"), std::string::npos) << log;
+    }
+  }
+}
+
+TEST(World, VerticalFlightTakesItsTimeAndEnergy) {
+  // Takeoff to 30 m at 3 m/s with 3 m/s^2: 30 / 3 + 3 / 3 = 11 s; z rises
+  // smoothly, vz never beyond the climb rate, and the climb costs more than hovering.
+  sim::World w(scenario(std::string(kWallWithGap) + R"(
+bases:
+  - {position: [10, 50], drones: 1}
+drone: {climb_rate: 3, descent_rate: 2, acceleration: 3}
+layers: [30]
+orders:
+  - {id: a, to: [60, 50]}
+)"));
+  double last_z = 0, takeoff_end = -1, max_vz = 0;
+  const double dt = 1.0 / w.scenario().step_hz;
+  while (!w.finished() && w.time() < 600) {
+    w.step();
+    const sim::DroneView& d = w.drones()[0];
+    EXPECT_LE(std::abs(d.altitude - last_z), 3.0 * dt + 1e-9) << "z jumped at t = " << w.time();
+    max_vz = std::max(max_vz, d.vertical_speed);
+    if (d.phase == sim::Phase::perceive && takeoff_end < 0) takeoff_end = w.time();
+    last_z = d.altitude;
+  }
+  EXPECT_NEAR(takeoff_end, 11.0, 0.25);
+  EXPECT_LE(max_vz, 3.0 + 1e-9);
+  EXPECT_GT(max_vz, 2.9);
+  EXPECT_EQ(w.metrics().delivered, 1);
 }

@@ -67,7 +67,7 @@ void from_json(const nlohmann::json& j, T& sample);
 /// value, as the simulation spells them: the server checks this list, the
 /// enum's values and Status.drones_by_phase against the simulation's phase
 /// list at compile time (server/phase_check.cpp).
-inline constexpr std::array<std::string_view, 10> kPhaseNames{"idle", "charging", "takeoff", "perceive", "cruise",
-                                                              "descend", "deliver", "climb", "land", "failed"};
+inline constexpr std::array<std::string_view, 11> kPhaseNames{"idle",    "charging", "takeoff", "perceive", "cruise",      "descend",
+                                                              "deliver", "climb",    "land",    "failed",   "change_layer"};
 
 }  // namespace autodrone::dds

@@ -9,7 +9,10 @@
 namespace autodrone::sim {
 
 // X(name): in the order of the IDL's enum Phase.
-#define AUTODRONE_SIM_PHASES(X) X(idle) X(charging) X(takeoff) X(perceive) X(cruise) X(descend) X(deliver) X(climb) X(land) X(failed)
+// takeoff, descend, climb, land and change_layer are vertical: z moves at the
+// climb or descent rate, and the body is out of Box2D's plane.
+#define AUTODRONE_SIM_PHASES(X) \
+  X(idle) X(charging) X(takeoff) X(perceive) X(cruise) X(descend) X(deliver) X(climb) X(land) X(failed) X(change_layer)
 
 enum class Phase {
 #define AUTODRONE_SIM_PHASE_ENUM(name) name,
@@ -25,7 +28,12 @@ inline constexpr std::array kPhaseNames{
 };
 /// How many phases there are.
 inline constexpr int kPhaseCount = static_cast<int>(kPhaseNames.size());
-static_assert(static_cast<int>(Phase::failed) + 1 == kPhaseCount);
+static_assert(static_cast<int>(Phase::change_layer) + 1 == kPhaseCount);
+
+/// Whether the phase moves the drone vertically (its z changes, its body is out of the plane).
+constexpr bool vertical(Phase p) {
+  return p == Phase::takeoff || p == Phase::descend || p == Phase::climb || p == Phase::land || p == Phase::change_layer;
+}
 
 /// The phase's name ("idle", "cruise", ...); "?" for a value outside the list.
 constexpr const char* to_string(Phase p) {

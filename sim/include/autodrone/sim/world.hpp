@@ -39,9 +39,12 @@ struct Event {
   std::string order;       ///< empty if none
   std::string detail;      ///< reason or description
   Vec2 where{0, 0};        ///< position in metres, where it applies
+  double altitude = 0;     ///< the drone's z then, m (0 for events of no drone)
 };
 
-/// The event as one JSON line (fixed formatting, so logs compare byte for byte).
+/// The event as one JSON line, written by nlohmann/json: keys in a fixed order,
+/// time rounded to the millisecond and positions to the millimetre, so that
+/// logs compare byte for byte.
 std::string to_json_line(const Event& e);
 
 /// What a client sees of a drone.
@@ -50,7 +53,8 @@ struct DroneView {
   int base = 0;
   Phase phase = Phase::idle;
   Vec2 position{0, 0};     ///< m
-  double altitude = 0;     ///< m
+  double altitude = 0;     ///< z, m above the ground
+  double vertical_speed = 0;  ///< vz, m/s, up positive
   Vec2 velocity{0, 0};     ///< m/s
   double heading_deg = 0;  ///< counter-clockwise from +x
   double battery_wh = 0;
@@ -62,7 +66,8 @@ struct DroneView {
 
 /// A drone's current journey: the leg it flies, the stops so far, the goal.
 struct DronePlan {
-  std::vector<Vec2> leg;    ///< waypoints of the current leg (empty unless cruising)
+  std::vector<Vec2> leg;    ///< waypoints of the current leg (empty unless cruising, or changing layer for it)
+  double altitude = 0;      ///< the leg's cruise altitude, m
   std::vector<Vec2> stops;  ///< intermediate stops reached on this journey
   Vec2 goal{0, 0};          ///< destination, or home on the way back
   bool to_goal = false;     ///< the leg ends at the goal
@@ -116,6 +121,7 @@ struct Metrics {
   double utilisation = 0;      ///< fraction of drone time spent away from idle and charging
   double on_time_rate = 1;
   double greedy_ratio_mean = 0, greedy_ratio_max = 0;
+  double greedy_ratio_p50 = 0, greedy_ratio_p95 = 0;  ///< over the delivered orders
   std::map<std::string, int> replans_by_reason;  ///< "to stop", "to goal", "moving obstacle ahead", ...
   std::vector<int> layer_choices;  ///< legs planned on each layer (scenario order), as chosen at the stops
   std::uint64_t planner_calls = 0;

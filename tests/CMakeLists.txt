@@ -46,6 +46,7 @@ endif()
 add_executable(sim_tests
   sim/scenario_test.cpp
   sim/world_test.cpp
+  sim/airspace_test.cpp
   sim/energy_test.cpp
   sim/physics_test.cpp
   sim/metrics_test.cpp

@@ -49,8 +49,7 @@ double generous_mission_wh(const ScenarioDef& sc, double to_goal_m, double goal_
 
 double altitude_change_m(const ScenarioDef& sc, double mass_kg, double dz) {
   if (dz == 0) return 0;
-  const double rate = dz > 0 ? sc.drone.climb_rate : sc.drone.descent_rate;
-  const double t = vertical_seconds(std::abs(dz), rate, sc.drone.acceleration);
+  const double t = altitude_change_seconds(sc, dz);
   const double joules_per_m = hover_power_w(mass_kg) / sc.drone.cruise_speed;  // a metre of cruise
   const double joules = hover_power_w(mass_kg) * t + (dz > 0 ? mass_kg * kGravity * dz / 0.7 : 0.0);
   return joules / joules_per_m;

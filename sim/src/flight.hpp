@@ -4,6 +4,8 @@
 
 #include "state.hpp"
 
+#include <cmath>
+
 namespace autodrone::sim {
 
 inline constexpr double kDeliverSeconds = 2.0;     // s at the destination, on the ground
@@ -13,6 +15,11 @@ inline constexpr double kMaxHoldSeconds = 3.0;     // s stopped giving way: then
 /// Seconds to move `height` m vertically from a hover to a hover at `rate`
 /// m/s with acceleration `a` m/s^2 (a trapezoidal profile; a triangle when short).
 double vertical_seconds(double height, double rate, double a);
+
+/// Seconds a change of altitude by dz m (up positive) takes at the drone's climb or descent rate.
+inline double altitude_change_seconds(const ScenarioDef& sc, double dz) {
+  return vertical_seconds(std::abs(dz), dz > 0 ? sc.drone.climb_rate : sc.drone.descent_rate, sc.drone.acceleration);
+}
 
 /// Enters phase p for `duration` s (0: until something else ends it). Only
 /// cruise and perceive are flown in the physics world; entering another phase

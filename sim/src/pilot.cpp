@@ -43,7 +43,7 @@ bool layer_open(const ScenarioDef& sc, const State& st, const Drone& d, std::siz
   if (!can_start(sc, st, d, sc.layers[layer])) return false;
   if (sc.layers[layer] == d.view.altitude || !sc.avoidance) return true;
   const double dz = sc.layers[layer] - d.view.altitude;
-  const double change_s = vertical_seconds(std::abs(dz), dz > 0 ? sc.drone.climb_rate : sc.drone.descent_rate, sc.drone.acceleration);
+  const double change_s = altitude_change_seconds(sc, dz);
   const double lo = std::min(sc.layers[layer], d.view.altitude), hi = std::max(sc.layers[layer], d.view.altitude);
   // Every layer it passes on the way, the new one included, must be free here.
   for (std::size_t k = 0; k < sc.layers.size(); ++k)

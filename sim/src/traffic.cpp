@@ -71,8 +71,8 @@ bool threatened(const ScenarioDef& sc, const State& st, const Drone& d) {
   Vec2 at = d.view.position;
   for (std::size_t k = d.next_index; k < d.waypoints.size(); ++k) length += (d.waypoints[k] - at).norm(), at = d.waypoints[k];
   constexpr double kSub = 0.05;
-  std::vector<double> along;  // m flown after each kSub
-  along.reserve(static_cast<std::size_t>(horizon / kSub) + 2);
+  thread_local std::vector<double> along;  // m flown after each kSub; reused, as every cruising drone looks 10 times a second
+  along.clear();
   double s = 0, v = v0;
   for (double t = 0; t <= horizon + kSub; t += kSub) {
     v = std::min({vmax, v + a * kSub, std::sqrt(2 * a * std::max(0.0, length - s))});
@@ -254,7 +254,7 @@ void give_way(const ScenarioDef& sc, State& st, Drone& d) {
 
 bool layer_taken_here(const ScenarioDef& sc, const State& st, const Drone& d, std::size_t layer) {
   const double dz = sc.layers[layer] - d.view.altitude;
-  const double change_s = vertical_seconds(std::abs(dz), dz > 0 ? sc.drone.climb_rate : sc.drone.descent_rate, sc.drone.acceleration);
+  const double change_s = altitude_change_seconds(sc, dz);
   const double guard = 2 * (sc.drone.radius + sc.clearance) + 2.0, horizon = std::max(4.0, change_s);
   bool taken = false;
   // A moving obstacle taller than the layer that comes within the guard in

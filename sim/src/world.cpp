@@ -41,7 +41,6 @@ void step_drone(const ScenarioDef& sc, State& st, Drone& d, bool check) {
     if (d.view.phase == Phase::cruise && v.x == 0 && v.y == 0) {
       d.braking = false;
       start_phase(st, d, Phase::perceive, d.ahead_streak >= 3 ? wait_seconds(sc, d) : 0.0);
-      st.physics.set_drone_enabled(d.view.id, true);
     }
     if (d.view.phase != Phase::cruise) d.braking = false;
   } else if (ph == Phase::cruise && d.holding_for_pad && check && hover_threatened(sc, st, d) && evade(sc, st, d)) {

@@ -16,6 +16,7 @@ add_library(autodrone_sim
   src/flight.cpp
   src/metrics.cpp
   src/movers.cpp
+  src/memory.cpp
   src/perception.cpp
   src/pilot.cpp
   src/traffic.cpp)

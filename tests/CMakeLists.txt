@@ -50,6 +50,7 @@ add_executable(sim_tests
   sim/energy_test.cpp
   sim/physics_test.cpp
   sim/metrics_test.cpp
+  sim/memory_test.cpp
   sim/perception_test.cpp
   sim/fleet_test.cpp
   sim/traffic_test.cpp

@@ -37,7 +37,8 @@ void generate_orders(const ScenarioDef& sc, State& st) {
   }
 }
 
-std::optional<std::string> check_order(const ScenarioDef& sc, State& st, const OrderDef& o) {
+std::optional<std::string> check_order(const ScenarioDef& sc, State& st, const OrderDef& o, bool* unreachable) {
+  if (unreachable) *unreachable = false;
   const planner::Grid& truth = st.truth;
   if (!std::isfinite(o.destination.x()) || !std::isfinite(o.destination.y())) return "destination is not a finite point";
   if (o.destination.x() < 0 || o.destination.y() < 0 || o.destination.x() > truth.width_m() || o.destination.y() > truth.height_m())
@@ -61,8 +62,71 @@ std::optional<std::string> check_order(const ScenarioDef& sc, State& st, const O
     if (r.status == planner::Status::invalid_endpoint) return "no drone can hover there: " + r.reason;
   }
   if (!in_range) return "beyond every drone's range from its base";
-  if (!reachable) return "unreachable from every base in range";
+  if (!reachable) {
+    if (unreachable) *unreachable = true;
+    return "unreachable from every base in range";
+  }
   return std::nullopt;
+}
+
+bool removal_scheduled(const ScenarioDef& sc, const State& st) {
+  for (std::size_t i = st.next_timed; i < st.timed_order.size(); ++i)
+    if (sc.events[st.timed_order[i]].kind == TimedEventKind::remove_obstacle) return true;
+  return false;
+}
+
+namespace {
+void reject(State& st, Order& o, int drone, const std::string& why, const Vec2& where) {
+  o.state = OrderState::rejected;
+  o.held = false;
+  o.m.rejected = true;
+  o.m.reason = why;
+  ++st.counters.rejected;
+  emit(st, EventType::order_rejected, drone, o.def.id, why, where);
+}
+
+// An order found unreachable now: held while a scheduled removal may open
+// the way, else rejected.
+void hold_or_reject(const ScenarioDef& sc, State& st, Order& o, int drone, const std::string& why, bool unreachable, const Vec2& where) {
+  if (unreachable && removal_scheduled(sc, st)) {
+    o.state = OrderState::waiting;
+    o.held = true;
+    emit(st, EventType::order_held, drone, o.def.id, why + ": held until a scheduled removal of an obstacle", where);
+    return;
+  }
+  reject(st, o, drone, why, where);
+}
+}  // namespace
+
+void recheck_held_orders(const ScenarioDef& sc, State& st) {
+  if (st.held_checked_map == st.map_version) return;
+  st.held_checked_map = st.map_version;
+  for (Order& o : st.orders) {
+    if (!o.held) continue;
+    bool unreachable = false;
+    if (auto why = check_order(sc, st, o.def, &unreachable)) {
+      if (!(unreachable && removal_scheduled(sc, st))) reject(st, o, -1, *why, o.def.destination);
+      continue;
+    }
+    o.held = false;
+    o.checked_map = st.map_version;
+    emit(st, EventType::order_resumed, -1, o.def.id, "reachable again", o.def.destination);
+  }
+}
+
+void return_assigned(const ScenarioDef& sc, State& st, Drone& d, const std::string& reason) {
+  if (d.order < 0 || st.orders[static_cast<std::size_t>(d.order)].state != OrderState::assigned) return;
+  Order& o = st.orders[static_cast<std::size_t>(d.order)];
+  bool unreachable = false;
+  const std::optional<std::string> why = check_order(sc, st, o.def, &unreachable);
+  if (!why && ++o.given_up <= 2) {
+    o.state = OrderState::waiting;
+    o.checked_map = st.map_version;
+    emit(st, EventType::order_resumed, d.view.id, o.def.id, "back in the book: " + reason, d.view.position);
+    return;
+  }
+  if (why) hold_or_reject(sc, st, o, d.view.id, "aborted: " + reason, unreachable, d.view.position);
+  else reject(st, o, d.view.id, "aborted: " + reason, d.view.position);
 }
 
 // Orders are released through a queue by release time, so a long order
@@ -85,13 +149,9 @@ void release_orders(const ScenarioDef& sc, State& st) {
     emit(st, EventType::order_released, -1, o.def.id, "", o.def.destination);
     // An order accepted by submit() on this map is not planned again.
     if (o.checked_map == st.map_version) continue;
-    if (auto why = check_order(sc, st, o.def)) {
-      o.state = OrderState::rejected;
-      o.m.rejected = true;
-      o.m.reason = *why;
-      ++st.counters.rejected;
-      emit(st, EventType::order_rejected, -1, o.def.id, *why, o.def.destination);
-    }
+    bool unreachable = false;
+    if (auto why = check_order(sc, st, o.def, &unreachable)) hold_or_reject(sc, st, o, -1, *why, unreachable, o.def.destination);
+    else o.checked_map = st.map_version;
   }
 }
 
@@ -112,7 +172,7 @@ void update_pads(const ScenarioDef& sc, State& st) {
 void dispatch(const ScenarioDef& sc, State& st) {
   std::vector<std::size_t> waiting;
   for (std::size_t i = 0; i < st.orders.size(); ++i)
-    if (st.orders[i].released && st.orders[i].state == OrderState::waiting) waiting.push_back(i);
+    if (st.orders[i].released && st.orders[i].state == OrderState::waiting && !st.orders[i].held) waiting.push_back(i);
   std::stable_sort(waiting.begin(), waiting.end(), [&](std::size_t a, std::size_t b) {
     const OrderDef &x = st.orders[a].def, &y = st.orders[b].def;
     if (x.priority != y.priority) return x.priority > y.priority;
@@ -170,6 +230,10 @@ void dispatch(const ScenarioDef& sc, State& st) {
     d.stops.clear();
     d.flown = 0;
     d.origin = d.view.position;
+    d.trail.assign(1, d.view.position);
+    d.forgotten_tries = 0;
+    d.retrace = false;
+    d.highest_layer = 0;
     d.replans = 0;
     d.energy_at_takeoff = d.view.battery_wh;
     emit(st, EventType::order_assigned, d.view.id, o.def.id, "", d.view.position);

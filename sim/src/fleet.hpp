@@ -14,8 +14,24 @@ namespace autodrone::sim {
 void generate_orders(const ScenarioDef& sc, State& st);
 
 /// The one check of an order: nothing if the fleet can serve it, else the
-/// reason. Plans from the bases in range on the top layer's full-knowledge planner.
-std::optional<std::string> check_order(const ScenarioDef& sc, State& st, const OrderDef& o);
+/// reason. Plans from the bases in range on the top layer's full-knowledge
+/// planner. `unreachable` (if given) tells whether the only fault is that no
+/// way leads there now.
+std::optional<std::string> check_order(const ScenarioDef& sc, State& st, const OrderDef& o, bool* unreachable = nullptr);
+
+/// Whether the scenario's timed events still hold the removal of an obstacle
+/// (a closure with a published end): an order it cuts off is held until then.
+bool removal_scheduled(const ScenarioDef& sc, const State& st);
+
+/// Re-checks the held orders once the map has changed: reachable ones are
+/// resumed, those no scheduled removal can open any more are rejected.
+void recheck_held_orders(const ScenarioDef& sc, State& st);
+
+/// The drone's order goes back to the book: a drone gave it up as unreachable
+/// as perceived, but its memory can be wrong. Checked against the world as it
+/// is: waiting again if reachable (at most twice), held if a scheduled
+/// removal may open it, else rejected with `reason`.
+void return_assigned(const ScenarioDef& sc, State& st, Drone& d, const std::string& reason);
 
 /// Adds an order to the book, to be released at its release time.
 void queue_order(State& st, std::size_t order_index);

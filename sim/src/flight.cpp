@@ -145,6 +145,7 @@ void fly(const ScenarioDef& sc, State& st, Drone& d) {
   const double dist = to.norm();
   if (dist < 1e-3 || dist <= speed * st.dt * 0.5) {
     st.physics.place_drone(d.view.id, wp);
+    note_on_trail(d, wp);
     if (d.next_index + 1 < d.waypoints.size()) { ++d.next_index; return; }
     arrive(sc, st, d);
     return;

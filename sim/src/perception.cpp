@@ -165,16 +165,19 @@ Window perceive(const ScenarioDef& sc, const State& st, const Drone& d, double a
   return w;
 }
 
-planner::Planner& memory(const ScenarioDef& sc, State& st, Drone& d, std::size_t layer) {
+PerceivedLayer& perceived(const ScenarioDef& sc, State& st, Drone& d, std::size_t layer) {
   auto& slots = sc.fleet_memory ? st.fleet_memory : d.memory;
-  if (slots.size() < sc.layers.size()) slots.resize(sc.layers.size());
-  auto& m = slots[layer];
-  if (!m) {
-    planner::PlannerDef def;
-    def.clearance_m = sc.drone.radius + sc.clearance;
-    m = std::make_unique<planner::Planner>(planner::Grid(st.truth.width() * st.refine, st.truth.height() * st.refine, st.truth.cell_size() / st.refine), def);
-  }
-  return *m;
+  while (slots.size() < sc.layers.size()) slots.emplace_back(st.truth.width() * st.refine, st.truth.height() * st.refine);
+  return slots[layer];
+}
+
+planner::Planner& memory(const ScenarioDef& sc, State& st, Drone& d, std::size_t layer, double forget_before) {
+  if (st.memory_planners.size() < sc.layers.size()) st.memory_planners.resize(sc.layers.size());
+  auto& mp = st.memory_planners[layer];
+  if (!mp)
+    mp = std::make_unique<MemoryPlanner>(st.truth.width() * st.refine, st.truth.height() * st.refine, st.truth.cell_size() / st.refine,
+                                         sc.drone.radius + sc.clearance);
+  return mp->load(perceived(sc, st, d, layer), forget_before);
 }
 
 std::vector<int> remember(const ScenarioDef& sc, State& st, Drone& d) {
@@ -184,10 +187,9 @@ std::vector<int> remember(const ScenarioDef& sc, State& st, Drone& d) {
   if (d.remembered && d.remembered_at == d.view.position && d.remembered_version == st.map_version) return d.remembered_counts;
   const WindowCells wc = window_cells(sc, st, d.view.position);
   const std::size_t layers = sc.layers.size();
-  std::vector<const planner::Grid*> mem(layers);
-  std::vector<std::vector<planner::CellChange>> changes(layers);
+  std::vector<PerceivedLayer*> mem(layers);
   std::vector<int> counts(layers, 0);
-  for (std::size_t l = 0; l < layers; ++l) mem[l] = &memory(sc, st, d, l).grid();
+  for (std::size_t l = 0; l < layers; ++l) mem[l] = &perceived(sc, st, d, l);
   for (int y = wc.y0; y <= wc.y1; ++y) {
     const auto [lo, hi] = disc_row(sc, wc, d.view.position, y);
     for (int x = lo; x <= hi; ++x) {
@@ -196,11 +198,10 @@ std::vector<int> remember(const ScenarioDef& sc, State& st, Drone& d) {
       for (std::size_t l = 0; l < layers; ++l) {
         const bool b = tb && h > sc.layers[l];
         counts[l] += b;
-        if (mem[l]->blocked(x, y) != b) changes[l].push_back({{x, y}, b, 1e9});
+        mem[l]->see(x, y, b, st.now);
       }
     }
   }
-  for (std::size_t l = 0; l < layers; ++l) memory(sc, st, d, l).update(changes[l]);
   d.remembered = true;
   d.remembered_at = d.view.position;
   d.remembered_version = st.map_version;

@@ -46,10 +46,15 @@ struct Window {
 };
 Window perceive(const ScenarioDef& sc, const State& st, const Drone& d, double altitude, bool with_moving = true);
 
-/// What the drone has perceived on `layer`, as the grid of a planner over the
+/// What the drone has perceived of `layer` (its own memory, or the fleet's).
+PerceivedLayer& perceived(const ScenarioDef& sc, State& st, Drone& d, std::size_t layer);
+
+/// The planner through what the drone has perceived on `layer`, over the
 /// whole map: cells it has not seen are free (the free-space assumption),
-/// cells it has seen hold what it saw, updated in place at every stop.
-planner::Planner& memory(const ScenarioDef& sc, State& st, Drone& d, std::size_t layer);
+/// cells it has seen hold what it saw; blockages last seen before
+/// `forget_before` s are left out (tried again). Valid until the next call.
+planner::Planner& memory(const ScenarioDef& sc, State& st, Drone& d, std::size_t layer,
+                         double forget_before = -std::numeric_limits<double>::infinity());
 
 /// Updates the drone's memory from its window; returns the number of static
 /// obstacle cells it sees on each layer (for the paper's layer heuristic).

@@ -14,16 +14,62 @@
 #include <cmath>
 #include <cstdio>
 #include <numbers>
+#include <optional>
 
 namespace autodrone::sim {
 namespace {
 
 constexpr int kMaxWaits = 30;  // waits for movers in a row; then take the way round
+constexpr int kMaxForgottenTries = 20;  // legs of a journey planned with old blockages forgotten
 
-// A query whose wall time counts toward the planner's figures and the leg's cost.
+// The centre of a free cell of the search grid next to q (within two cells),
+// reached from q without entering an obstacle, nearest first; none if there
+// is none. The planner inflates whole cells, conservatively: a point a
+// clearance away from every obstacle can still lie in an inflated cell (a
+// stop on the edge of the inflated region, the same point rounded in another
+// grid's frame), where a plan would refuse to start although the drone is clear.
+std::optional<Vec2> free_centre_near(const planner::Planner& pl, const Vec2& q) {
+  const planner::Grid& g = pl.search_grid();
+  const double p = g.cell_size();
+  const int cx = static_cast<int>(std::floor(q.x() / p)), cy = static_cast<int>(std::floor(q.y() / p));
+  std::optional<Vec2> best;
+  double best_d = std::numeric_limits<double>::infinity();
+  for (int y = cy - 2; y <= cy + 2; ++y)
+    for (int x = cx - 2; x <= cx + 2; ++x) {
+      if (!g.inside(x, y) || g.blocked(x, y)) continue;
+      const Vec2 c((x + 0.5) * p, (y + 0.5) * p);
+      const double dist = (c - q).norm();
+      if (dist >= best_d) continue;
+      const Vec2 seg[2] = {q, c};
+      if (!planner::path_is_free(pl.grid(), seg, pl.def().allow_squeeze)) continue;
+      best = c;
+      best_d = dist;
+    }
+  return best;
+}
+
+// A query whose wall time counts toward the planner's figures and the leg's
+// cost. An endpoint the planner refuses only for its whole-cell inflation is
+// moved to the free cell centre next to it (free_centre_near): the start is
+// kept as the path's first point (the drone flies out from where it is), a
+// destination is replaced by the centre (a stop where the next plan can start).
 planner::PlanResult timed_plan(State& st, planner::Planner& pl, const Vec2& a, const Vec2& b) {
   const auto t0 = std::chrono::steady_clock::now();
   planner::PlanResult r = pl.plan(a, b);
+  for (int fix = 0; fix < 2 && r.status == planner::Status::invalid_endpoint; ++fix) {
+    const bool start = r.bad_endpoint == planner::Endpoint::start;
+    const std::optional<Vec2> c = free_centre_near(pl, start ? a : b);
+    if (!c) break;
+    planner::PlanResult again = start ? pl.plan(*c, b) : pl.plan(a, *c);
+    if (again.status == planner::Status::invalid_endpoint && again.bad_endpoint == r.bad_endpoint) break;
+    if (start && again.found()) {
+      again.length += (*c - a).norm();
+      again.waypoints.insert(again.waypoints.begin(), a);
+      again.headings_deg.insert(again.headings_deg.begin(), planner::heading_deg(a, *c));
+    }
+    r = std::move(again);
+    if (r.found()) break;
+  }
   const double us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
   st.planner_clock.add(us);
   st.planner_clock.leg_us += us;
@@ -170,6 +216,7 @@ bool must_turn_back(const ScenarioDef& sc, State& st, Drone& d) {
 void turn_back(const ScenarioDef& sc, State& st, Drone& d, const std::string& why) {
   reject_assigned(st, d, "aborted: " + why);
   head_home(sc, d);
+  d.retrace = true;  // home by the way it came: it knows that way is free
 }
 
 void head_home(const ScenarioDef& sc, Drone& d) {
@@ -180,10 +227,23 @@ void head_home(const ScenarioDef& sc, Drone& d) {
   d.flown = 0;
   d.replans = 0;
   d.waits = 0;
+  d.retrace = false;
+  d.forgotten_tries = 0;
 }
 
 LegPlan leg_toward_goal(const ScenarioDef& sc, State& st, Drone& d, std::size_t layer) {
-  const planner::PlanResult route = timed_plan(st, memory(sc, st, d, layer), d.view.position, d.goal);
+  planner::PlanResult route = timed_plan(st, memory(sc, st, d, layer), d.view.position, d.goal);
+  if (route.status == planner::Status::unreachable && d.forgotten_tries < kMaxForgottenTries) {
+    // The memory can be wrong: what it saw blocked may be gone (a street
+    // reopened, an area lifted). When no way through it exists, the
+    // blockages it has not seen lately are tried again: it plans as if they
+    // were gone and perceives them on the way.
+    const double before = st.now - sc.memory_forget_after;
+    if (perceived(sc, st, d, layer).has_blockages_seen_before(before)) {
+      route = timed_plan(st, memory(sc, st, d, layer, before), d.view.position, d.goal);
+      if (route.found()) ++d.forgotten_tries;
+    }
+  }
   if (!route.found()) {
     LegPlan out = failed(LegStatus::no_route);
     out.route_m = std::numeric_limits<double>::infinity();
@@ -233,6 +293,45 @@ LegPlan leg_toward_goal(const ScenarioDef& sc, State& st, Drone& d, std::size_t 
   return out;
 }
 
+LegPlan leg_back_along_trail(const ScenarioDef& sc, State& st, Drone& d) {
+  note_on_trail(d, d.view.position);
+  const double q = st.truth.cell_size() / st.refine, R = sc.perception_radius;
+  const double rho = std::max(q, R - (sc.drone.radius + sc.clearance) - 3 * q);
+  // The earliest point of the trail that the trail reaches from here without
+  // leaving the window (the way there is known free and perceived now), and
+  // on along the flown segment before it to the window's edge.
+  const Vec2 c = d.view.position;
+  std::size_t k = d.trail.size() - 1;
+  while (k > 0 && (d.trail[k - 1] - c).norm() <= rho) --k;
+  Vec2 target = d.trail[k];
+  if (k > 0) {
+    // First crossing of |b + t (a - b) - c| = rho with t in [0, 1]; b is inside.
+    const Vec2 a = d.trail[k - 1], b = d.trail[k], u = a - b, f = b - c;
+    const double A = u.squaredNorm(), B = 2 * f.dot(u), C = f.squaredNorm() - rho * rho;
+    const double t = A > 0 ? std::clamp((-B + std::sqrt(std::max(0.0, B * B - 4 * A * C))) / (2 * A), 0.0, 1.0) : 0.0;
+    target = b + t * u;
+  }
+  const Window w = perceive(sc, st, d, sc.layers[static_cast<std::size_t>(d.layer)], sc.avoidance);
+  planner::Planner pl(w.grid, window_planner_def(sc));
+  planner::PlanResult leg = timed_plan(st, pl, c - w.origin, target - w.origin);
+  if (!leg.found()) {
+    // Free when flown: only movers can be in the way (or an obstacle added since).
+    LegPlan out = failed(LegStatus::movers_only | LegStatus::movers_block);
+    out.route_m = std::numeric_limits<double>::infinity();
+    return out;
+  }
+  for (Vec2& v : leg.waypoints) v += w.origin;
+  d.trail.resize(k + 1);  // flying back to the target on the segment before trail[k]: what lies beyond it is behind
+  d.trail[k] = target;
+  LegPlan out;
+  out.status.bits = LegStatus::success | (k == 0 ? LegStatus::to_goal : 0u);
+  out.waypoints = std::move(leg.waypoints);
+  double left = 0;
+  for (std::size_t i = 1; i <= k; ++i) left += (d.trail[i] - d.trail[i - 1]).norm();
+  out.route_m = leg.length + left;
+  return out;
+}
+
 double wait_seconds(const ScenarioDef& sc, const Drone& d) { return sc.perception_time * (1.0 + std::min(d.waits, 12) / 4.0); }
 
 void perceive_and_plan(const ScenarioDef& sc, State& st, Drone& d) {
@@ -240,6 +339,7 @@ void perceive_and_plan(const ScenarioDef& sc, State& st, Drone& d) {
   // surroundings open (it must be able to start), so it would not steer clear.
   if (sc.avoidance && st.physics.drone_enabled(d.view.id) && hover_threatened(sc, st, d) && evade(sc, st, d)) return;
   const double clock_at_start = st.planner_clock.leg_us;
+  note_on_trail(d, d.view.position);
   if (d.outbound && must_turn_back(sc, st, d)) turn_back(sc, st, d, "battery low: returning to base");
   const std::vector<int> counts = remember(sc, st, d);
   int layer = d.layer;
@@ -274,12 +374,31 @@ void perceive_and_plan(const ScenarioDef& sc, State& st, Drone& d) {
     if (!p.status.succeeded()) why = p.status.reason();
     plan = std::move(p);
   };
-  take(leg_toward_goal(sc, st, d, static_cast<std::size_t>(layer)));
+  // A drone going home by the way it came flies on the highest layer of its
+  // journey: every part of the way was flown at or below it, where at least
+  // as many obstacles stand, so all of it is free there.
+  auto leg = [&]() -> LegPlan {
+    if (!d.retrace) return leg_toward_goal(sc, st, d, static_cast<std::size_t>(layer));
+    if (layer != d.highest_layer) {
+      if (!layer_open(sc, st, d, static_cast<std::size_t>(d.highest_layer))) return failed(LegStatus::movers_only | LegStatus::movers_block);
+      layer = d.highest_layer;
+    }
+    return leg_back_along_trail(sc, st, d);
+  };
+  take(leg());
+  if (!plan.status.succeeded() && !d.outbound && !d.retrace && plan.status.has(LegStatus::no_route)) {
+    // No way home through the memory (what it saw blocked, taken as still
+    // there): the way it came is known free.
+    d.retrace = true;
+    take(leg());
+  }
   double here = plan.route_m;  // the way round the static world on the chosen layer, m
   if (!plan.status.succeeded() && d.outbound && plan.status.has(LegStatus::no_route)) {
-    // The destination turned out unreachable: give it up and go home.
+    // The destination turned out unreachable: give it up (back to the book,
+    // which knows more than this drone's memory) and go home by the way it came.
+    return_assigned(sc, st, d, "destination unreachable as perceived");
     turn_back(sc, st, d, "destination unreachable as perceived");
-    take(leg_toward_goal(sc, st, d, static_cast<std::size_t>(layer)));
+    take(leg());
     here = plan.route_m;
   }
   if (sc.avoidance && static_ok && d.outbound && (d.goal - d.view.position).norm() <= sc.perception_radius) {
@@ -289,11 +408,11 @@ void perceive_and_plan(const ScenarioDef& sc, State& st, Drone& d) {
     const double vertical = vertical_seconds(alt, sc.drone.descent_rate, a) + kDeliverSeconds + vertical_seconds(alt, sc.drone.climb_rate, a);
     if (!column_clear_from(sc, st, d.goal, vertical, kColumnLookahead)) {
       turn_back(sc, st, d, "the way down to the destination is never clear of moving obstacles");
-      take(leg_toward_goal(sc, st, d, static_cast<std::size_t>(layer)));
+      take(leg());
       here = plan.route_m;
     }
   }
-  if (static_ok && sc.layers.size() > 1) {
+  if (static_ok && sc.layers.size() > 1 && !d.retrace) {
     // Movers block this layer's way (other drones, mostly: traffic gathers on
     // the layer the heuristic prefers). Another layer may be clear here: a
     // climb or descent of some seconds beats hovering in a jam, and drones
@@ -349,6 +468,7 @@ void perceive_and_plan(const ScenarioDef& sc, State& st, Drone& d) {
     plan = std::move(greedy);
   }
   ++st.layer_choices[static_cast<std::size_t>(layer)];
+  d.highest_layer = std::max(d.highest_layer, layer);
   ++d.replans;
   d.waits = 0;
   d.final_leg = plan.status.has(LegStatus::to_goal);

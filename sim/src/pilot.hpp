@@ -47,6 +47,11 @@ struct LegPlan {
 /// the leg itself is planned in the window, with movers where they will be.
 LegPlan leg_toward_goal(const ScenarioDef& sc, State& st, Drone& d, std::size_t layer);
 
+/// The next leg home by the way the drone came (its trail since it left the
+/// base, known free): to the earliest point of the trail that the trail
+/// reaches from here inside the window, planned in the window with movers.
+LegPlan leg_back_along_trail(const ScenarioDef& sc, State& st, Drone& d);
+
 /// A leg inside the perceived window: straight to the goal if it lies in the
 /// window and can be reached there; otherwise to the greedy stop on the
 /// window's edge minimising local path length plus the straight line on to

@@ -251,10 +251,17 @@ bool read_traffic(const Field& f) {
   return t == "avoid";
 }
 
-bool read_memory(const Field& f) {
-  const std::string m = f.text();
-  if (m != "drone" && m != "fleet") f.fail("expected drone or fleet");
-  return m == "fleet";
+// memory: drone | fleet, or {share: drone | fleet, forget_after: s}.
+void read_memory(const Field& f, ScenarioDef& s) {
+  auto share = [&](const Field& g) {
+    const std::string m = g.text();
+    if (m != "drone" && m != "fleet") g.fail("expected drone or fleet");
+    s.fleet_memory = m == "fleet";
+  };
+  if (!f.node.IsMap()) { share(f); return; }
+  f.expect_map({"share", "forget_after"});
+  if (f.has("share")) share(f["share"]);
+  if (f.has("forget_after")) s.memory_forget_after = f["forget_after"].number(1);
 }
 
 // Order ids are unique across orders: and events' add_order.
@@ -389,7 +396,7 @@ ScenarioDef parse_scenario(const std::string& text, const std::string& source, c
   if (top.has("layers")) s.layers = read_layers(top["layers"]);
   if (top.has("layer_choice")) s.layer_by_fewest_cells = read_layer_choice(top["layer_choice"]);
   s.clearance = top.number_or("clearance", s.clearance, 0.0, 100);
-  if (top.has("memory")) s.fleet_memory = read_memory(top["memory"]);
+  if (top.has("memory")) read_memory(top["memory"], s);
   if (top.has("traffic")) s.avoidance = read_traffic(top["traffic"]);
   s.vertical_separation = top.number_or("vertical_separation", s.vertical_separation, 0.0, 1000);
   OrderIds ids;

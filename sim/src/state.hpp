@@ -4,6 +4,7 @@
 // constant model beside it; the rooms are free functions over
 // (const ScenarioDef&, State&).
 
+#include "memory.hpp"
 #include "physics.hpp"
 #include "spatial_index.hpp"
 
@@ -38,6 +39,8 @@ struct Order {
   OrderState state = OrderState::waiting;
   bool released = false;
   std::uint64_t checked_map = ~0ull;  // map version its feasibility was checked at (~0: never)
+  bool held = false;                  // unreachable until a scheduled removal of an obstacle: not dispatched
+  int given_up = 0;                   // times a drone gave it up as unreachable as perceived
   OrderMetrics m;
   double takeoff_time = 0;
 };
@@ -58,7 +61,11 @@ struct Drone {
   double flown = 0;                // metres flown on this journey
   int replans = 0;
   int waits = 0;                   // consecutive waits for a moving obstacle
-  std::vector<std::unique_ptr<planner::Planner>> memory;  // what it has perceived, per layer
+  std::vector<PerceivedLayer> memory;  // what it has perceived, per layer (memory: drone)
+  std::vector<Vec2> trail;         // where it has flown since it left its base: the way it knows is free
+  int highest_layer = 0;           // the highest layer flown since it left its base
+  bool retrace = false;            // homebound by the way it came (it gave its order up)
+  int forgotten_tries = 0;         // plans of this journey through a memory with old blockages forgotten
   bool on_charger = false;
   bool evading = false;            // flying an escape leg: not braked by the in-flight check
   bool over_base = false;          // airborne near a base this step (set with the spatial index)
@@ -130,6 +137,7 @@ struct State {
   std::multimap<double, std::size_t> unreleased;  // (release time, order index)
   std::vector<std::size_t> timed_order;           // scenario events sorted by time
   std::size_t next_timed = 0;
+  std::uint64_t held_checked_map = 0;             // map version the held orders were checked at
   // Each base's pad is held by one drone at a time: from takeoff until it has
   // left the pad's surroundings, and from its final approach until it lands.
   std::vector<int> pad_owner;
@@ -140,7 +148,8 @@ struct State {
   std::uint64_t map_version = 0;                // increments when the static map changes
   std::vector<std::pair<planner::Polygon, std::string>> deferred;  // additions waiting for drones to move on
   std::map<int, std::unique_ptr<planner::Planner>> global;          // full-knowledge planner per layer
-  std::vector<std::unique_ptr<planner::Planner>> fleet_memory;      // memory: fleet
+  std::vector<PerceivedLayer> fleet_memory;                         // memory: fleet, per layer
+  std::vector<std::unique_ptr<MemoryPlanner>> memory_planners;      // per layer: plans through any memory
 
   // Accounting.
   Counters counters;
@@ -159,6 +168,11 @@ struct State {
 template <class F>
 void for_each_drone_near(const State& st, const Vec2& p, double r, F&& f) {
   st.index.for_each_near(p, r, [&](int id) { f(st.drones[static_cast<std::size_t>(id)]); });
+}
+
+/// Adds a point the drone has reached to its trail (points closer than 0.25 m to the last are left out).
+inline void note_on_trail(Drone& d, const Vec2& p) {
+  if (d.trail.empty() || (d.trail.back() - p).norm() > 0.25) d.trail.push_back(p);
 }
 
 /// Total mass of the drone with its payload, kg.

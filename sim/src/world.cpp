@@ -114,6 +114,7 @@ struct World::Impl {
     apply_deferred_additions(sc, st);
     index_airborne(sc, st);
     release_orders(sc, st);
+    recheck_held_orders(sc, st);
     update_pads(sc, st);
     // The dispatcher runs once a simulated second: an order waits at most 1 s.
     if (st.step_count % static_cast<std::uint64_t>(std::max(1.0, std::round(sc.step_hz))) == 0) dispatch(sc, st);
@@ -199,10 +200,13 @@ SubmitResult World::submit(const OrderDef& order) {
   State& st = impl_->st;
   for (const Order& o : st.orders)
     if (o.def.id == order.id) return {false, "duplicate order id '" + order.id + "'"};
-  if (auto why = check_order(impl_->sc, st, order)) return {false, *why};
+  bool unreachable = false;
+  const std::optional<std::string> why = check_order(impl_->sc, st, order, &unreachable);
+  // Cut off only until a scheduled removal: accepted, and held at its release.
+  if (why && !(unreachable && removal_scheduled(impl_->sc, st))) return {false, *why};
   Order o(order);
   o.def.release = std::max(order.release, st.now);
-  o.checked_map = st.map_version;
+  if (!why) o.checked_map = st.map_version;
   st.orders.push_back(o);
   queue_order(st, st.orders.size() - 1);
   return {true, ""};

@@ -97,5 +97,65 @@ TEST(Pilot, WaitsGrowToFourTimesThePerceptionTime) {
   EXPECT_DOUBLE_EQ(wait_seconds(sc, d), 4 * sc.perception_time);
 }
 
+TEST(Pilot, PlansFromAPointTheCellInflationCountsInsideTheClearance) {
+  // A box at x = 100..110. The drone stands just inside the first cell the
+  // inflation blocks (whole cells), yet a clearance away from the box: it
+  // must be able to plan from there (a stop on the edge of the inflated region).
+  const ScenarioDef sc = test::scenario(test::boxes_world(200, 100, {{100, 0, 110, 60}}, "  - {position: [10, 50], drones: 1}\n"));
+  State st(sc);
+  const double p = st.truth.cell_size() / st.refine, r = sc.drone.radius + sc.clearance;
+  Drone& d = test::put(sc, st, 0, {80, 30}, Phase::perceive);
+  d.goal = {150, 80};
+  remember(sc, st, d);
+  const planner::Grid& g = memory(sc, st, d, 0).search_grid();
+  const int row = static_cast<int>(30 / p);
+  int ix = static_cast<int>(100 / p) - 1;
+  while (g.blocked(ix, row)) --ix;  // the last free cell left of the inflated box
+  const Vec2 at((ix + 1) * p + 1e-9, 30);
+  ASSERT_GE(100 - at.x(), r - 1e-6);  // clear of the box by the clearance
+  test::put(sc, st, 0, at, Phase::perceive);
+  EXPECT_FALSE(memory(sc, st, d, 0).plan(at, d.goal).found());  // the planner alone refuses it
+  const LegPlan leg = leg_toward_goal(sc, st, d, 0);
+  ASSERT_TRUE(leg.status.succeeded()) << leg.status.reason();
+  EXPECT_NEAR((leg.waypoints.front() - at).norm(), 0, 1e-12);  // flown out from where it is
+}
+
+TEST(Pilot, GoesHomeByTheWayItCame) {
+  // The trail: out along y = 50 to x = 150, then north to (150, 90). Homebound
+  // by it from there with a 40 m window: the first leg goes back along the
+  // trail's last segment to the window's edge, and the trail is cut there.
+  OpenWorldLeg w({10, 50});
+  Drone& d = w.d;
+  test::put(w.sc, w.st, 0, {150, 90}, Phase::perceive);
+  d.outbound = false;
+  d.retrace = true;
+  d.trail = {{10, 50}, {80, 50}, {150, 50}, {150, 90}};
+  const LegPlan leg = leg_back_along_trail(w.sc, w.st, d);
+  ASSERT_TRUE(leg.status.succeeded()) << leg.status.reason();
+  EXPECT_FALSE(leg.status.has(LegStatus::to_goal));
+  const Vec2 end = leg.waypoints.back();
+  EXPECT_NEAR(end.x(), 150, 1e-6);  // on the flown segment back south
+  EXPECT_LT(end.y(), 60);
+  EXPECT_GT(end.y(), 50);
+  ASSERT_EQ(d.trail.size(), 4u);
+  EXPECT_NEAR((d.trail.back() - end).norm(), 0, 1e-6);
+  // The rest of the way is the trail from there: 40 m south... then 140 m west.
+  EXPECT_NEAR(leg.route_m, (end - Vec2(150, 90)).norm() + (end.y() - 50) + 140, 1e-6);
+  // From the corner the trail back west is in the window as far as its edge.
+  test::put(w.sc, w.st, 0, {150, 50}, Phase::perceive);
+  d.trail = {{10, 50}, {80, 50}, {150, 50}};
+  const LegPlan west = leg_back_along_trail(w.sc, w.st, d);
+  ASSERT_TRUE(west.status.succeeded());
+  EXPECT_NEAR(west.waypoints.back().y(), 50, 1e-6);
+  EXPECT_GT(150 - west.waypoints.back().x(), 30);
+  // Within the window of home, the leg ends at home.
+  test::put(w.sc, w.st, 0, {40, 50}, Phase::perceive);
+  d.trail = {{10, 50}, {40, 50}};
+  const LegPlan last = leg_back_along_trail(w.sc, w.st, d);
+  ASSERT_TRUE(last.status.succeeded());
+  EXPECT_TRUE(last.status.has(LegStatus::to_goal));
+  EXPECT_NEAR((last.waypoints.back() - Vec2(10, 50)).norm(), 0, 1e-6);
+}
+
 }  // namespace
 }  // namespace autodrone::sim

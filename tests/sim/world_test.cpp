@@ -540,3 +540,34 @@ orders:
   EXPECT_GT(max_vz, 2.9);
   EXPECT_EQ(w.metrics().delivered, 1);
 }
+
+TEST(World, OrdersBehindAClosureAreDeliveredOnceItIsGone) {
+  // A wall closes the way east at t = 1 and is removed at t = 1800 (a closure
+  // with a published end). The first order is flown, found unreachable as
+  // perceived and goes back to the book, held; the second is held at its
+  // release. Once the wall is gone both are delivered, the drone's memory of
+  // the wall (seen long ago) tried again rather than trusted.
+  sim::World w(scenario(R"(
+world: {width: 400, height: 100, cell: 4}
+map: {polygons: []}
+bases:
+  - {position: [20, 50], drones: 1}
+drone: {battery_wh: 400}
+perception: {radius: 60, time: 2}
+memory: {share: drone, forget_after: 600}
+orders:
+  - {id: first, to: [380, 50]}
+  - {id: later, to: [370, 30], release: 600}
+events:
+  - {time: 1, add_obstacle: {box: [196, 0, 204, 100], height: 100}}
+  - {time: 1800, remove_obstacle: {box: [196, 0, 204, 100]}}
+)"));
+  const std::string log = run(w);
+  const sim::Metrics m = w.metrics();
+  EXPECT_EQ(m.delivered, 2) << log.substr(log.size() > 3000 ? log.size() - 3000 : 0);
+  EXPECT_EQ(m.rejected, 0);
+  EXPECT_EQ(m.failures, 0);
+  EXPECT_EQ(count(log, "\"order_held\""), 2u);
+  EXPECT_EQ(count(log, "\"order_resumed\""), 2u);
+  EXPECT_TRUE(log.find("\"type\":\"delivered\"") > log.find("\"obstacle_removed\""));
+}

@@ -115,6 +115,7 @@ struct ScenarioDef {
   bool layer_by_fewest_cells = true;  ///< paper heuristic; false: plan every layer, take the shortest
   double clearance = 1.0;         ///< m kept from obstacles, beyond the drone's radius
   bool fleet_memory = false;      ///< drones share what they perceive (memory: fleet), else each keeps its own
+  double memory_forget_after = 600;  ///< s: a blockage not seen for this long is tried again when no way through the memory exists
   bool avoidance = true;          ///< traffic: avoid (give way, brake for threats, evade, hold columns); none: fly the plans blind
   double vertical_separation = 5; ///< m: two drones closer than the horizontal separation lose it while this close vertically
   double step_hz = 50;

@@ -21,7 +21,7 @@ namespace autodrone::sim {
 #define AUTODRONE_SIM_EVENT_TYPES(X)                                                                                        \
   X(order_released) X(order_assigned) X(order_rejected) X(takeoff) X(stop_reached) X(replanned) X(altitude_changed) X(delivered) \
   X(returned) X(charged) X(separation_lost) X(collision) X(failure) X(obstacle_added) X(obstacle_removed) X(phase_changed)   \
-  X(base_closed) X(base_opened)
+  X(base_closed) X(base_opened) X(order_held) X(order_resumed)
 
 enum class EventType {
 #define AUTODRONE_SIM_EVENT_ENUM(name) name,

@@ -1,0 +1,133 @@
+// Room: memory (see memory.hpp).
+#include "memory.hpp"
+
+#include <atomic>
+#include <bit>
+#include <algorithm>
+#include <cmath>
+
+namespace autodrone::sim {
+namespace {
+std::atomic<std::uint64_t> next_memory_id{1};
+constexpr float kNever = -std::numeric_limits<float>::infinity();
+}  // namespace
+
+PerceivedLayer::Chunk::Chunk() {
+  for (float& s : seen_at) s = kNever;
+}
+
+PerceivedLayer::PerceivedLayer(int width, int height)
+    : width_(width), height_(height), tiles_x_((width + kTile - 1) / kTile), tiles_y_((height + kTile - 1) / kTile),
+      chunks_x_((width + kChunk - 1) / kChunk), chunks_y_((height + kChunk - 1) / kChunk),
+      chunks_(static_cast<std::size_t>(chunks_x_) * static_cast<std::size_t>(chunks_y_)), id_(next_memory_id++) {}
+
+PerceivedLayer::Chunk* PerceivedLayer::chunk(int x, int y) const {
+  return chunks_[static_cast<std::size_t>(y / kChunk) * static_cast<std::size_t>(chunks_x_) + static_cast<std::size_t>(x / kChunk)].get();
+}
+
+bool PerceivedLayer::blocked(int x, int y) const {
+  if (x < 0 || y < 0 || x >= width_ || y >= height_) return false;
+  const Chunk* c = chunk(x, y);
+  if (!c) return false;
+  const int tile = (y % kChunk / kTile) * 8 + (x % kChunk / kTile), bit = (y % kTile) * kTile + (x % kTile);
+  return (c->bits[tile] >> bit & 1) != 0;
+}
+
+bool PerceivedLayer::see(int x, int y, bool is_blocked, double now) {
+  auto& slot = chunks_[static_cast<std::size_t>(y / kChunk) * static_cast<std::size_t>(chunks_x_) + static_cast<std::size_t>(x / kChunk)];
+  if (!slot) {
+    if (!is_blocked) return false;  // free and never seen blocked: nothing to keep
+    slot = std::make_unique<Chunk>();
+  }
+  const int tile = (y % kChunk / kTile) * 8 + (x % kChunk / kTile), bit = (y % kTile) * kTile + (x % kTile);
+  slot->seen_at[tile] = static_cast<float>(now);
+  const std::uint64_t mask = std::uint64_t{1} << bit, was = slot->bits[tile];
+  slot->bits[tile] = is_blocked ? was | mask : was & ~mask;
+  if (slot->bits[tile] == was) return false;
+  ++revision_;
+  return true;
+}
+
+std::uint64_t PerceivedLayer::tile_bits(int tx, int ty, double forget_before) const {
+  const Chunk* c = chunk(tx * kTile, ty * kTile);
+  if (!c) return 0;
+  const int tile = (ty % 8) * 8 + (tx % 8);
+  return c->seen_at[tile] < forget_before ? 0 : c->bits[tile];
+}
+
+bool PerceivedLayer::has_blockages_seen_before(double before) const {
+  for (const auto& c : chunks_)
+    if (c)
+      for (int t = 0; t < 64; ++t)
+        if (c->bits[t] && c->seen_at[t] < before) return true;
+  return false;
+}
+
+std::size_t PerceivedLayer::bytes() const {
+  std::size_t n = chunks_.size() * sizeof(chunks_[0]);
+  for (const auto& c : chunks_)
+    if (c) n += sizeof(Chunk);
+  return n;
+}
+
+MemoryPlanner::MemoryPlanner(int width, int height, double cell_m, double clearance_m, std::size_t budget_bytes)
+    : width_(width), height_(height), cell_m_(cell_m) {
+  def_.clearance_m = clearance_m;
+  // A planner costs about 10 bytes a cell (the grid as given and inflated,
+  // the occupancy runs, the corner classes), and grows with the edges its
+  // searches cache.
+  const std::size_t per_planner = std::max<std::size_t>(1, static_cast<std::size_t>(width) * static_cast<std::size_t>(height) * 10);
+  capacity_ = std::clamp<std::size_t>(budget_bytes / per_planner, 1, 16);
+}
+
+planner::Planner& MemoryPlanner::load(const PerceivedLayer& memory, double forget_before) {
+  Slot* slot = nullptr;
+  for (Slot& s : slots_)
+    if (s.memory == memory.id()) slot = &s;
+  if (!slot && slots_.size() < capacity_) {
+    slots_.emplace_back();
+    slot = &slots_.back();
+    slot->held.assign(static_cast<std::size_t>(memory.tiles_x()) * static_cast<std::size_t>(memory.tiles_y()), 0);
+    slot->planner = std::make_unique<planner::Planner>(planner::Grid(width_, height_, cell_m_), def_);
+  }
+  if (!slot) slot = &*std::min_element(slots_.begin(), slots_.end(), [](const Slot& a, const Slot& b) { return a.used < b.used; });
+  slot->used = ++clock_;
+  if (slot->memory != memory.id() || slot->revision != memory.revision() || slot->forget != forget_before) fill(*slot, memory, forget_before);
+  return *slot->planner;
+}
+
+void MemoryPlanner::fill(Slot& slot, const PerceivedLayer& memory, double forget_before) {
+  const int tx_n = memory.tiles_x(), ty_n = memory.tiles_y(), T = PerceivedLayer::kTile;
+  // The cells where the memory differs from what the planner holds.
+  std::vector<planner::CellChange> changes;
+  for (int ty = 0; ty < ty_n; ++ty)
+    for (int tx = 0; tx < tx_n; ++tx) {
+      std::uint64_t& have = slot.held[static_cast<std::size_t>(ty) * static_cast<std::size_t>(tx_n) + static_cast<std::size_t>(tx)];
+      const std::uint64_t want = memory.tile_bits(tx, ty, forget_before);
+      for (std::uint64_t diff = want ^ have; diff; diff &= diff - 1) {
+        const int bit = std::countr_zero(diff);
+        const int x = tx * T + bit % T, y = ty * T + bit / T;
+        if (x < width_ && y < height_) changes.push_back({{x, y}, (want >> bit & 1) != 0, 1e9});
+      }
+      have = want;
+    }
+  // An update re-scans the rows it touches: past a small share of the map
+  // a fresh planner is cheaper (and as exact).
+  if (changes.size() * 512 > static_cast<std::size_t>(width_) * static_cast<std::size_t>(height_)) {
+    planner::Grid g(width_, height_, cell_m_);
+    for (int ty = 0; ty < ty_n; ++ty)
+      for (int tx = 0; tx < tx_n; ++tx)
+        for (std::uint64_t b = slot.held[static_cast<std::size_t>(ty) * static_cast<std::size_t>(tx_n) + static_cast<std::size_t>(tx)]; b; b &= b - 1) {
+          const int bit = std::countr_zero(b), x = tx * T + bit % T, y = ty * T + bit / T;
+          if (x < width_ && y < height_) g.set(x, y, true, 1e9);
+        }
+    slot.planner = std::make_unique<planner::Planner>(g, def_);
+  } else if (!changes.empty()) {
+    slot.planner->update(changes);
+  }
+  slot.memory = memory.id();
+  slot.revision = memory.revision();
+  slot.forget = forget_before;
+}
+
+}  // namespace autodrone::sim

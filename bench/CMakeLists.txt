@@ -9,3 +9,6 @@ target_link_libraries(autodrone-bench-sim PRIVATE autodrone::sim box2d::box2d CL
 add_executable(autodrone-bench-dds dds_bench.cpp)
 target_link_libraries(autodrone-bench-dds PRIVATE autodrone::idl CLI11::CLI11 autodrone_warnings)
 add_dependencies(autodrone-bench-dds autodrone-server autodrone-bench-sim)
+# Memory per drone: links only the sim.
+add_executable(autodrone-bench-memory memory_bench.cpp)
+target_link_libraries(autodrone-bench-memory PRIVATE autodrone::sim CLI11::CLI11 autodrone_warnings)

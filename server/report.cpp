@@ -50,6 +50,7 @@ nlohmann::json make_report(const sim::World& world, const sim::Metrics& m, const
     layers.push_back({{"altitude_m", world.scenario().layers[k]}, {"legs", m.layer_choices[k]}});
   return {
       {"scenario", world.scenario().name},
+      {"seed", world.scenario().seed},
       {"sim_time_s", m.sim_time},
       {"steps", m.steps},
       {"wall_time_s", wall_s},

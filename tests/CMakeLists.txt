@@ -76,6 +76,11 @@ foreach(s ${shipped_scenarios})
   endif()
   set_tests_properties(scenario.${group}.${name} PROPERTIES LABELS "${labels}" TIMEOUT 900 FIXTURES_SETUP scenario_reports)
 endforeach()
+# The largest stress run again with another seed: its expect: must hold for more than one draw.
+add_test(NAME scenario.stress.fleet-1000-seed-11 COMMAND autodrone-server --scenario ${PROJECT_SOURCE_DIR}/scenarios/stress/fleet-1000.yaml
+         --seed 11 --no-dds --fast --until-done --quiet --report ${CMAKE_CURRENT_BINARY_DIR}/scenario-stress-fleet-1000-seed-11.json
+         --events ${CMAKE_CURRENT_BINARY_DIR}/scenario-stress-fleet-1000-seed-11.jsonl)
+set_tests_properties(scenario.stress.fleet-1000-seed-11 PROPERTIES LABELS scenario TIMEOUT 900 FIXTURES_SETUP scenario_reports)
 add_test(NAME scenario.summary COMMAND ${CMAKE_COMMAND} -DREPORTS=${CMAKE_CURRENT_BINARY_DIR}
          -DOUT=${CMAKE_CURRENT_BINARY_DIR}/scenario-summary.md -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/scenario_summary.cmake)
 set_tests_properties(scenario.summary PROPERTIES LABELS scenario FIXTURES_REQUIRED scenario_reports)

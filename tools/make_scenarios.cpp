@@ -120,7 +120,7 @@ void city() {
     }
     const std::size_t from = m.find("moving_obstacles:"), to = m.find("order_stream:");
     m.replace(from, to - from, movers.str());
-    std::ofstream("scenarios/stress/movers-200.yaml") << m << "expect: {all_settled: true, min_delivered: 450, max_collisions: 0, max_separation_losses: 0, max_failures: 0, min_real_time_factor: 20, max_memory_mb: 2000}\n";
+    std::ofstream("scenarios/stress/movers-200.yaml") << m << "expect: {all_settled: true, min_delivered: 480, max_collisions: 0, max_separation_losses: 0, max_failures: 0, min_real_time_factor: 70, max_memory_mb: 320}\n";
   }
   std::ofstream("scenarios/stress/failures.yaml")
       << body << "events:\n"
@@ -129,7 +129,7 @@ void city() {
       << "  - {time: 1200, add_obstacle: {box: [600, 600, 840, 840], height: 1000}}\n"
       << "  - {time: 3600, remove_obstacle: {box: [600, 600, 840, 840]}}\n"
       << "  - {time: 2000, add_obstacle: {box: [1300, 1100, 1420, 1500], height: 1000}}\n"
-      << "expect: {all_settled: true, min_delivered: 450, max_collisions: 0, max_separation_losses: 0, max_failures: 0, min_real_time_factor: 20, max_memory_mb: 2000}\n";
+      << "expect: {all_settled: true, min_delivered: 490, max_collisions: 0, max_separation_losses: 0, max_failures: 0, min_real_time_factor: 200, max_memory_mb: 320}\n";
   std::printf("city: %d buildings\n", buildings);
 }
 
@@ -254,7 +254,19 @@ void benchmark_maps() {
       {"random20/random512-20-0.map", "random512-20-0", 3, 0.3, 0.3, 3, 10, 1},
       {"starcraft/CatwalkAlley.map", "CatwalkAlley", 2, 0.4, 0.6, 4, 20, 2},
   };
+  // What each world must deliver (every order is reachable in these draws)
+  // and the greedy ratio it must stay under: the measured figures with some
+  // room (README, "Scenarios"), so that a regression of the stop rule fails.
+  struct Bound {
+    const char* name;
+    int min_delivered;
+    double max_greedy_ratio;
+  };
+  const Bound bounds[] = {{"arena", 12, 1.1}, {"den520d", 20, 1.3}, {"maze_000", 4, 2.8}, {"16room_000", 20, 1.8}, {"random512-20-0", 10, 1.1}, {"CatwalkAlley", 20, 2.6}};
   for (const M& m : maps) {
+    const Bound* bound = nullptr;
+    for (const Bound& b : bounds)
+      if (std::string(b.name) == m.name) bound = &b;
     const ap::Grid g = ap::Grid::from_movingai(std::string("scenarios/maps/") + m.file, m.cell);
     // A base where a block of cells is free, nearest the lower-left corner.
     double bx = -1, by = -1, best = 1e300;
@@ -276,7 +288,8 @@ void benchmark_maps() {
       << "drone: {cruise_speed: 10, acceleration: 3, battery_wh: " << num(m.battery_wh) << ", radius: " << num(m.radius) << "}\nclearance: " << num(m.clearance) << "\n"
       << "perception: {radius: " << num(m.perception) << ", time: 2}\nlayers: [30]\nmemory: " << m.memory << "\n"
       << "order_stream: {count: " << m.orders << ", rate_per_hour: 120, start: 0, payload: [0.2, 1.0]}\n"
-      << "expect: {all_settled: true, max_collisions: 0, max_separation_losses: 0, max_failures: 0}\n";
+      << "expect: {all_settled: true, min_delivered: " << bound->min_delivered << ", max_greedy_ratio: " << num(bound->max_greedy_ratio)
+      << ", max_collisions: 0, max_separation_losses: 0, max_failures: 0}\n";
     std::ofstream(std::string("scenarios/benchmark-maps/") + m.name + ".yaml") << y.str();
     std::printf("map %s: base at (%.1f, %.1f)\n", m.name, bx, by);
   }

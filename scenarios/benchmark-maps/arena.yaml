@@ -17,4 +17,4 @@ perception: {radius: 60, time: 2}
 layers: [30]
 memory: drone
 order_stream: {count: 12, rate_per_hour: 120, start: 0, payload: [0.2, 1.0]}
-expect: {all_settled: true, max_collisions: 0, max_separation_losses: 0, max_failures: 0}
+expect: {all_settled: true, min_delivered: 12, max_greedy_ratio: 1.1, max_collisions: 0, max_separation_losses: 0, max_failures: 0}

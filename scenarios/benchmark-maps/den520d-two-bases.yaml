@@ -1,4 +1,5 @@
-# den520d with two bases: drones lost on an accepted order
+# den520d with two bases (from issue 13): drones were lost here on accepted orders, their stops
+# on the edge of the inflated region where the next plan could not start. Every order is reachable.
 name: den520d-two-bases
 seed: 17
 end_time: 43200
@@ -14,4 +15,4 @@ perception: {radius: 60, time: 2}
 layers: [30]
 memory: drone
 order_stream: {count: 30, rate_per_hour: 240, start: 0, payload: [0.2, 1.0]}
-expect: {all_settled: true, max_collisions: 0, max_separation_losses: 0, max_failures: 0}
+expect: {all_settled: true, min_delivered: 30, max_greedy_ratio: 2.8, max_collisions: 0, max_separation_losses: 0, max_failures: 0}

@@ -17,4 +17,4 @@ perception: {radius: 100, time: 2}
 layers: [30]
 memory: fleet
 order_stream: {count: 4, rate_per_hour: 120, start: 0, payload: [0.2, 1.0]}
-expect: {all_settled: true, max_collisions: 0, max_separation_losses: 0, max_failures: 0}
+expect: {all_settled: true, min_delivered: 4, max_greedy_ratio: 2.8, max_collisions: 0, max_separation_losses: 0, max_failures: 0}

@@ -2,7 +2,9 @@
 # 20 % obstacles 10-120 m tall, 20 cranes, 3 layers, a base per 10 drones). Written by
 # autodrone-bench-sim --drones 1000 --seconds 3600 --write-scenario, with end_time raised.
 # What must hold: every order delivered or rejected with a reason, nobody hit, no two
-# drones closer than their separation, at least 10x real time, memory under 2 GB.
+# drones closer than their separation, at least 10x real time, memory under 360 MB
+# (the floors and ceilings within 2x of what runs measure: 9 936-9 941 delivered,
+# 19-22x, 171-179 MB, with this seed and with seed 11, which CI runs too).
 # One launch pad per base: returning drones queue for it, and most waits are that.
 name: stress-fleet-1000
 seed: 17
@@ -793,8 +795,8 @@ moving_obstacles:
   - {name: crane18, size: [4, 16], height: 150, route: [[811.3593499, 390.6580569], [775.7460816, 339.9599585]], speed: 1.5}
   - {name: crane19, size: [4, 16], height: 150, route: [[469.5561768, 456.6487769], [414.4576626, 481.5308937]], speed: 1.5}
 order_stream: {count: 10000, rate_per_hour: 10000}
-# Since flight is vertical for real and the accounting is 3D (issue 13), this
-# run shows 1 collision and 4 losses of separation among 10 000 orders, all
-# between a drone climbing or descending and one beside its column on another
-# layer: the ceilings pin them, so any more fail the run (README, "Not yet achieved").
-expect: {all_settled: true, min_delivered: 9500, max_collisions: 1, max_separation_losses: 4, max_failures: 0, min_real_time_factor: 10, max_memory_mb: 2000}
+# With the accounting in 3D (issue 13) this run shows 0 collisions and 2 losses
+# of separation among 10 000 orders (seed 11: 4), all between a drone climbing
+# or descending and one that came beside its column: the ceiling pins them, so
+# any more fail the run (README, "Not yet achieved").
+expect: {all_settled: true, min_delivered: 9900, max_collisions: 0, max_separation_losses: 4, max_failures: 0, min_real_time_factor: 10, max_memory_mb: 360}

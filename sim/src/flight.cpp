@@ -44,9 +44,38 @@ bool climb_step(const ScenarioDef& sc, State& st, Drone& d) {
   }
   const double rate = dz > 0 ? sc.drone.climb_rate : sc.drone.descent_rate;
   // The fastest it may go and still stop on the target: sqrt(2 a |dz|).
-  const double want = std::copysign(std::min(rate, std::sqrt(2 * a * std::abs(dz))), dz);
+  double room = std::abs(dz);
+  if (sc.avoidance) {
+    // A drone in the column ahead (within the separation across, between here
+    // and the target) is not flown into: the climb or descent stops the
+    // vertical separation short of it and holds there until it has moved on.
+    const double across = 2 * sc.drone.radius + sc.clearance + 0.5;
+    for_each_drone_near(st, d.view.position, across, [&](const Drone& o) {
+      if (o.view.id == d.view.id || !active(o.view.phase) || (o.view.position - d.view.position).norm() >= across) return;
+      // Two drones flying up and down one column: the lower id goes on, the other holds (no deadlock).
+      if (vertical(o.view.phase) && o.view.id > d.view.id) return;
+      const double ahead = (o.view.altitude - z) * (dz > 0 ? 1 : -1);
+      if (ahead <= 0 || ahead > std::abs(dz) + sc.vertical_separation) return;
+      room = std::min(room, std::max(0.0, ahead - sc.vertical_separation - 0.25));
+    });
+  }
+  const double want = std::copysign(std::min(rate, std::sqrt(2 * a * room)), dz);
   vz += std::clamp(want - vz, -a * dt, a * dt);
   const double move = vz * dt;
+  if (room < std::abs(dz) && std::abs(vz) < 1e-12) {
+    // Holding short of a drone in the column. A change of layer held for
+    // kColumnHoldSeconds turns back to the layer it left: the drone in the
+    // way may be waiting for this column to clear, and the way back is free.
+    if (d.column_held_since < 0) d.column_held_since = st.now;
+    if (d.view.phase == Phase::change_layer && !d.change_reverted && d.layer_before >= 0 && st.now - d.column_held_since >= kColumnHoldSeconds) {
+      d.change_reverted = true;
+      d.layer = d.layer_before;
+      d.z_target = sc.layers[static_cast<std::size_t>(d.layer_before)];
+      d.column_held_since = -1;
+    }
+    return false;
+  }
+  d.column_held_since = -1;
   if ((dz > 0 && move >= dz) || (dz < 0 && move <= dz) || std::abs(vz) < 1e-12) {
     // Reaching it this step: at the profile's end the speed is within a step's acceleration of 0.
     z = d.z_target;
@@ -200,9 +229,10 @@ void timed_phase_done(const ScenarioDef& sc, State& st, Drone& d) {
       start_phase(st, d, Phase::perceive, sc.perception_time);
       break;
     case Phase::change_layer:
-      // At the new layer: fly the leg planned for it, unless the map changed meanwhile.
+      // At the new layer: fly the leg planned for it, unless the map changed
+      // meanwhile or the change turned back (then it looks again).
       set_layer(sc, st, d, d.layer);
-      if (d.plan_map != st.map_version) start_phase(st, d, Phase::perceive, 0);
+      if (d.plan_map != st.map_version || d.change_reverted) start_phase(st, d, Phase::perceive, 0);
       else start_phase(st, d, Phase::cruise, 0);
       break;
     case Phase::land: {

@@ -9,6 +9,7 @@
 namespace autodrone::sim {
 
 inline constexpr double kDeliverSeconds = 2.0;     // s at the destination, on the ground
+inline constexpr double kColumnHoldSeconds = 5.0;  // s a change of layer holds for a drone in its column before it turns back
 inline constexpr double kColumnLookahead = 600.0;  // s: how far ahead a drone looks for a gap over its destination
 inline constexpr double kMaxHoldSeconds = 3.0;     // s stopped giving way: then it steps aside
 

@@ -485,6 +485,9 @@ void perceive_and_plan(const ScenarioDef& sc, State& st, Drone& d) {
     char buf[64];
     std::snprintf(buf, sizeof buf, "%.1f m -> %.1f m", d.view.altitude, z);
     emit(st, EventType::altitude_changed, d.view.id, d.view.order, buf, d.view.position);
+    d.layer_before = d.layer;
+    d.change_reverted = false;
+    d.column_held_since = -1;
     d.layer = layer;
     start_vertical(st, d, Phase::change_layer, z);
     return;

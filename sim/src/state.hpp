@@ -73,6 +73,9 @@ struct Drone {
   Vec2 origin{0, 0};               // where the outbound journey began (its base)
   double speed_cap = std::numeric_limits<double>::infinity();  // m/s, set by traffic (see give_way)
   double held_since = -1;          // when giving way stopped it (-1: not stopped)
+  double column_held_since = -1;   // when a drone in its column stopped its climb or descent (-1: not stopped)
+  int layer_before = -1;           // the layer a change of layer left (-1: none)
+  bool change_reverted = false;    // the change of layer turned back to layer_before
   double evade_retry_at = 0;       // a failed escape search is not repeated before this time
   double last_ahead = -1;          // when the in-flight check last stopped it
   bool holding_for_pad = false;    // hovering near its base until the pad is free

@@ -1,7 +1,7 @@
 # The same scenario and seed give the same event log, byte for byte: two runs
 # hash alike, and the hash equals the pinned golden one. A deliberate change of
 # the simulation's behaviour changes GOLDEN here, in the same commit.
-set(GOLDEN "a5d409dacf70a7a78b0fef923a6ff56539e168059b059650a711c74f75831283")  # scenarios/delivery/small-city.yaml
+set(GOLDEN "af78f9a865352c8b284224d990430e8f8f7c05ed3d5d71025155abc2ce20908e")  # scenarios/delivery/small-city.yaml
 file(MAKE_DIRECTORY ${WORK})
 foreach(run a b)
   execute_process(COMMAND ${SERVER} --scenario ${SCENARIO} --no-dds --fast --until-done --quiet --events ${WORK}/${run}.jsonl

@@ -2,7 +2,9 @@
 // range, a pad's queue, chargers in turn, an accepted order not planned twice.
 #include "fleet.hpp"
 
+#include "airspace.hpp"
 #include "fixtures.hpp"
+#include "flight.hpp"
 
 #include <gtest/gtest.h>
 
@@ -115,6 +117,56 @@ TEST(Fleet, AnAcceptedOrderIsNotPlannedAgainAtRelease) {
   queue_order(st, 0);
   release_orders(sc, st);
   EXPECT_EQ(st.planner_clock.calls_us.size(), 2u);
+}
+
+TEST(Fleet, ADroneChangingLayerOverItsBaseKeepsThePadAndTheLaunchesWaiting) {
+  // East's drone comes home and changes layer 6 m from its pad (its body out
+  // of the plane while it does): it still holds the pad, and no drone
+  // launches from that base under it.
+  const std::string yaml = test::boxes_world(200, 100, {}, "  - {name: east, position: [190, 50], drones: 2}\n") + "layers: [30, 60]\n";
+  const ScenarioDef sc = test::scenario(yaml);
+  State st(sc);
+  Drone& d = test::put(sc, st, 0, {184, 50}, Phase::perceive, 1);
+  d.outbound = false;
+  start_vertical(st, d, Phase::change_layer, 30);
+  st.pad_owner[0] = 0;
+  update_pads(sc, st);
+  EXPECT_EQ(st.pad_owner[0], 0);
+  st.orders.emplace_back(order_to({100, 50}));
+  st.orders.back().released = true;
+  dispatch(sc, st);
+  EXPECT_EQ(st.drones[1].order, -1);
+  EXPECT_EQ(st.drones[1].view.phase, Phase::idle);
+}
+
+TEST(Fleet, AnOrderCutOffUntilAScheduledRemovalIsHeldThenResumed) {
+  const std::string yaml = test::boxes_world(200, 100, {}, "  - {name: west, position: [10, 50], drones: 1}\n") +
+                           "events:\n  - {time: 100, remove_obstacle: {box: [96, 0, 104, 100]}}\n";
+  const ScenarioDef sc = test::scenario(yaml);
+  State st(sc);
+  change_area(sc, st, {{{96, 0}, {104, 0}, {104, 100}, {96, 100}}, 100}, true, "test");
+  st.orders.emplace_back(order_to({150, 50}));
+  queue_order(st, 0);
+  release_orders(sc, st);
+  EXPECT_TRUE(st.orders[0].held);
+  EXPECT_EQ(st.orders[0].state, OrderState::waiting);
+  dispatch(sc, st);
+  EXPECT_EQ(st.drones[0].order, -1);  // held: not flown
+  recheck_held_orders(sc, st);
+  EXPECT_TRUE(st.orders[0].held);  // nothing changed yet
+  change_area(sc, st, {{{96, 0}, {104, 0}, {104, 100}, {96, 100}}, 100}, false, "test");
+  recheck_held_orders(sc, st);
+  EXPECT_FALSE(st.orders[0].held);
+  dispatch(sc, st);
+  EXPECT_EQ(st.drones[0].order, 0);
+  // With no removal scheduled, an order cut off is rejected at once.
+  st.next_timed = st.timed_order.size();
+  change_area(sc, st, {{{96, 0}, {104, 0}, {104, 100}, {96, 100}}, 100}, true, "test");
+  st.orders.emplace_back(order_to({150, 50}, 0.5, "late"));
+  queue_order(st, 1);
+  release_orders(sc, st);
+  EXPECT_EQ(st.orders[1].state, OrderState::rejected);
+  EXPECT_EQ(st.orders[1].m.reason, "unreachable from every base in range");
 }
 
 }  // namespace

@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 namespace autodrone::sim {
 namespace {
 
@@ -78,6 +80,60 @@ TEST(Flight, TakeoffEndsOnTheFirstLayerAndPerceives) {
   EXPECT_EQ(d.view.phase, Phase::perceive);
   EXPECT_DOUBLE_EQ(d.view.altitude, sc.layers[0]);
   EXPECT_EQ(d.layer, 0);
+}
+
+TEST(Flight, AChangeOfLayerHoldsShortOfADroneInItsColumn) {
+  // Drone 1 descends from 60 m to 30 m; drone 0 hovers at 30 m 0.5 m beside
+  // its column. It stops the vertical separation above it and holds; once
+  // drone 0 has moved on it descends the rest of the way.
+  const ScenarioDef sc = test::scenario(test::open_world(2));
+  State st(sc);
+  test::put(sc, st, 0, {50.5, 50}, Phase::perceive, 0);
+  Drone& d = test::put(sc, st, 1, {50, 50}, Phase::perceive, 1);
+  d.layer_before = 1;
+  d.layer = 0;
+  start_vertical(st, d, Phase::change_layer, 30);
+  test::reindex(st);
+  double lowest = 60;
+  for (int i = 0; i < 2000; ++i) {  // until it has stopped
+    ASSERT_FALSE(climb_step(sc, st, d));
+    st.now += st.dt;
+    lowest = std::min(lowest, d.view.altitude);
+    if (d.view.vertical_speed == 0 && d.view.altitude < 59) break;
+  }
+  EXPECT_GE(lowest, 30 + sc.vertical_separation);
+  EXPECT_LT(lowest, 30 + sc.vertical_separation + 0.5);
+  EXPECT_EQ(d.view.vertical_speed, 0.0);
+  EXPECT_FALSE(d.change_reverted);
+  test::put(sc, st, 0, {90, 50}, Phase::perceive, 0);
+  bool done = false;
+  for (int i = 0; i < 2000 && !done; ++i) done = climb_step(sc, st, d);
+  EXPECT_TRUE(done);
+  EXPECT_DOUBLE_EQ(d.view.altitude, 30);
+}
+
+TEST(Flight, AChangeOfLayerHeldTooLongTurnsBack) {
+  // Drone 0 hovers at 30 m in drone 1's column and stays: after holding
+  // kColumnHoldSeconds the change turns back to 60 m, and at its end the drone
+  // looks again instead of flying the leg planned for 30 m.
+  const ScenarioDef sc = test::scenario(test::open_world(2));
+  State st(sc);
+  test::put(sc, st, 0, {50.5, 50}, Phase::perceive, 0);
+  Drone& d = test::put(sc, st, 1, {50, 50}, Phase::perceive, 1);
+  d.layer_before = 1;
+  d.layer = 0;
+  start_vertical(st, d, Phase::change_layer, 30);
+  bool done = false;
+  for (int i = 0; i < 5000 && !done; ++i) {
+    done = climb_step(sc, st, d);
+    st.now += st.dt;
+  }
+  ASSERT_TRUE(done);
+  EXPECT_TRUE(d.change_reverted);
+  EXPECT_DOUBLE_EQ(d.view.altitude, 60);
+  EXPECT_EQ(d.layer, 1);
+  timed_phase_done(sc, st, d);
+  EXPECT_EQ(d.view.phase, Phase::perceive);
 }
 
 }  // namespace

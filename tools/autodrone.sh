@@ -64,6 +64,7 @@ case "$cmd" in
     mkdir -p build/bench
     build/bin/autodrone-bench-planner --out build/bench
     build/bin/autodrone-bench-sim --out build/bench
+    build/bin/autodrone-bench-memory --out build/bench
     build/bin/autodrone-bench-dds --out build/bench
     ;;
   *)

@@ -75,7 +75,7 @@ class MemoryPlanner {
  public:
   /// Planners for a width x height grid of cells of `cell_m` m keeping
   /// `clearance_m`, as many as fit in `budget_bytes` (at least one).
-  MemoryPlanner(int width, int height, double cell_m, double clearance_m, std::size_t budget_bytes = std::size_t{128} << 20);
+  MemoryPlanner(int width, int height, double cell_m, double clearance_m, std::size_t budget_bytes = std::size_t{256} << 20);
 
   /// A planner holding `memory` as remembered, blockages last seen before
   /// `forget_before` s left out. Cheap when one already holds it. Valid

@@ -5,6 +5,7 @@
 #include <bit>
 #include <algorithm>
 #include <cmath>
+#include <span>
 
 namespace autodrone::sim {
 namespace {
@@ -45,6 +46,19 @@ bool PerceivedLayer::see(int x, int y, bool is_blocked, double now) {
   slot->bits[tile] = is_blocked ? was | mask : was & ~mask;
   if (slot->bits[tile] == was) return false;
   ++revision_;
+  // A log longer than the map's tiles costs more to read than comparing them all.
+  if (log_.size() >= static_cast<std::size_t>(tiles_x_) * static_cast<std::size_t>(tiles_y_)) {
+    log_.clear();
+    log_start_ = revision_ - 1;
+  }
+  log_.emplace_back(revision_, static_cast<std::uint32_t>((y / kTile) * tiles_x_ + x / kTile));
+  return true;
+}
+
+bool PerceivedLayer::tiles_changed_since(std::uint64_t since, std::vector<std::uint32_t>& tiles) const {
+  if (since < log_start_) return false;
+  auto it = std::upper_bound(log_.begin(), log_.end(), since, [](std::uint64_t r, const auto& e) { return r < e.first; });
+  for (; it != log_.end(); ++it) tiles.push_back(it->second);
   return true;
 }
 
@@ -100,20 +114,32 @@ void MemoryPlanner::fill(Slot& slot, const PerceivedLayer& memory, double forget
   const int tx_n = memory.tiles_x(), ty_n = memory.tiles_y(), T = PerceivedLayer::kTile;
   // The cells where the memory differs from what the planner holds.
   std::vector<planner::CellChange> changes;
-  for (int ty = 0; ty < ty_n; ++ty)
-    for (int tx = 0; tx < tx_n; ++tx) {
-      std::uint64_t& have = slot.held[static_cast<std::size_t>(ty) * static_cast<std::size_t>(tx_n) + static_cast<std::size_t>(tx)];
-      const std::uint64_t want = memory.tile_bits(tx, ty, forget_before);
-      for (std::uint64_t diff = want ^ have; diff; diff &= diff - 1) {
-        const int bit = std::countr_zero(diff);
-        const int x = tx * T + bit % T, y = ty * T + bit / T;
-        if (x < width_ && y < height_) changes.push_back({{x, y}, (want >> bit & 1) != 0, 1e9});
-      }
-      have = want;
+  auto compare = [&](int tx, int ty) {
+    std::uint64_t& have = slot.held[static_cast<std::size_t>(ty) * static_cast<std::size_t>(tx_n) + static_cast<std::size_t>(tx)];
+    const std::uint64_t want = memory.tile_bits(tx, ty, forget_before);
+    for (std::uint64_t diff = want ^ have; diff; diff &= diff - 1) {
+      const int bit = std::countr_zero(diff);
+      const int x = tx * T + bit % T, y = ty * T + bit / T;
+      if (x < width_ && y < height_) changes.push_back({{x, y}, (want >> bit & 1) != 0, 1e9});
     }
-  // An update re-scans the rows it touches: past a small share of the map
-  // a fresh planner is cheaper (and as exact).
-  if (changes.size() * 512 > static_cast<std::size_t>(width_) * static_cast<std::size_t>(height_)) {
+    have = want;
+  };
+  // The same memory seen the same way, some revisions on: only the tiles its
+  // log names can differ (a fleet's memory changes at every drone's stop, and
+  // comparing the whole map each time would cost more than the planning).
+  std::vector<std::uint32_t> tiles;
+  const bool same_view = slot.memory == memory.id() && slot.forget == forget_before && !std::isfinite(forget_before);
+  if (same_view && memory.tiles_changed_since(slot.revision, tiles)) {
+    for (std::uint32_t t : tiles) compare(static_cast<int>(t % static_cast<std::uint32_t>(tx_n)), static_cast<int>(t / static_cast<std::uint32_t>(tx_n)));
+  } else {
+    for (int ty = 0; ty < ty_n; ++ty)
+      for (int tx = 0; tx < tx_n; ++tx) compare(tx, ty);
+  }
+  // The same memory some stops on is updated: its planner keeps the edges its
+  // searches cached. Another memory differing in more than a small share of
+  // the map is cheaper to build afresh (and as exact).
+  const bool another = slot.memory != memory.id();
+  if (another && changes.size() * 512 > static_cast<std::size_t>(width_) * static_cast<std::size_t>(height_)) {
     planner::Grid g(width_, height_, cell_m_);
     for (int ty = 0; ty < ty_n; ++ty)
       for (int tx = 0; tx < tx_n; ++tx)
@@ -123,7 +149,18 @@ void MemoryPlanner::fill(Slot& slot, const PerceivedLayer& memory, double forget
         }
     slot.planner = std::make_unique<planner::Planner>(g, def_);
   } else if (!changes.empty()) {
-    slot.planner->update(changes);
+    // Planner::update re-inflates the box round the cells it is given: one
+    // call per chunk keeps those boxes small when the changes are scattered
+    // (the stops of many drones sharing a memory).
+    const int C = PerceivedLayer::kChunk;
+    auto chunk_of = [&](const planner::CellChange& c) { return (c.cell.y / C) * (width_ / C + 1) + c.cell.x / C; };
+    std::stable_sort(changes.begin(), changes.end(), [&](const auto& a, const auto& b) { return chunk_of(a) < chunk_of(b); });
+    for (std::size_t i = 0; i < changes.size();) {
+      std::size_t j = i + 1;
+      while (j < changes.size() && chunk_of(changes[j]) == chunk_of(changes[i])) ++j;
+      slot.planner->update(std::span<const planner::CellChange>(changes.data() + i, j - i));
+      i = j;
+    }
   }
   slot.memory = memory.id();
   slot.revision = memory.revision();

@@ -47,6 +47,10 @@ class PerceivedLayer {
   bool has_blockages_seen_before(double before) const;
   /// Increments whenever a cell's bit changes (not when only a time does).
   std::uint64_t revision() const { return revision_; }
+  /// Appends to `tiles` the tiles (ty * tiles_x + tx) whose bits changed after
+  /// revision `since`, perhaps some twice; false if the log no longer reaches
+  /// back that far (then every tile must be compared).
+  bool tiles_changed_since(std::uint64_t since, std::vector<std::uint32_t>& tiles) const;
   /// Bytes held (the chunks and their table).
   std::size_t bytes() const;
   /// Unique among the memories of a process, for MemoryPlanner to tell them apart.
@@ -63,6 +67,9 @@ class PerceivedLayer {
   std::vector<std::unique_ptr<Chunk>> chunks_;
   std::uint64_t revision_ = 0;
   std::uint64_t id_;
+  // The tiles changed, with the revision each change made; from log_start_ on.
+  std::vector<std::pair<std::uint64_t, std::uint32_t>> log_;
+  std::uint64_t log_start_ = 0;
 };
 
 /// The planners of one layer that plan through memories: a few planners over

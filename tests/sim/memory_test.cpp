@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <random>
+
 namespace autodrone::sim {
 namespace {
 
@@ -84,6 +86,37 @@ TEST(Memory, TakesTurnsBetweenMemoriesWithinItsBudget) {
   // A blockage last seen before the cutoff is left out: the way is straight.
   EXPECT_NEAR(mp.load(walled, 1.0).plan({5, 5}, {35, 5}).length, 30, 1e-9);
   EXPECT_GT(mp.load(walled).plan({5, 5}, {35, 5}).length, 30.5);
+}
+
+TEST(Memory, LoadsOnlyTheTilesItsLogNamesAndStaysExact) {
+  // Random sightings in batches; after each the held planner must plan as a
+  // fresh one built from the memory's bits. The log is compacted on the way
+  // (it may not grow past the number of tiles), so both ways of loading run.
+  PerceivedLayer m(40, 24);
+  MemoryPlanner mp(40, 24, 1.0, 0.5);
+  std::mt19937 rng(3);
+  std::vector<std::uint32_t> tiles;
+  for (int batch = 0; batch < 30; ++batch) {
+    const std::uint64_t before = m.revision();
+    for (int k = 0; k < 12; ++k) {
+      const int x = static_cast<int>(rng() % 40), y = static_cast<int>(rng() % 24);
+      if ((x < 3 && y < 3) || (x > 36 && y > 20)) continue;  // keep the endpoints free
+      m.see(x, y, rng() % 3 != 0, batch);
+    }
+    tiles.clear();
+    if (m.tiles_changed_since(before, tiles)) EXPECT_LE(tiles.size(), static_cast<std::size_t>(m.revision() - before));
+    planner::Grid g(40, 24, 1.0);
+    for (int y = 0; y < 24; ++y)
+      for (int x = 0; x < 40; ++x)
+        if (m.blocked(x, y)) g.set(x, y, true);
+    planner::PlannerDef def;
+    def.clearance_m = 0.5;
+    planner::Planner fresh(g, def);
+    const planner::PlanResult a = mp.load(m).plan({1, 1}, {38.5, 22.5}), b = fresh.plan({1, 1}, {38.5, 22.5});
+    ASSERT_EQ(a.status, b.status) << "batch " << batch;
+    if (a.found()) EXPECT_NEAR(a.length, b.length, 1e-9) << "batch " << batch;
+  }
+  EXPECT_FALSE(m.tiles_changed_since(0, tiles));  // compacted: the log no longer reaches back to the start
 }
 
 }  // namespace

@@ -104,7 +104,9 @@ TEST(Memory, LoadsOnlyTheTilesItsLogNamesAndStaysExact) {
       m.see(x, y, rng() % 3 != 0, batch);
     }
     tiles.clear();
-    if (m.tiles_changed_since(before, tiles)) EXPECT_LE(tiles.size(), static_cast<std::size_t>(m.revision() - before));
+    if (m.tiles_changed_since(before, tiles)) {
+      EXPECT_LE(tiles.size(), static_cast<std::size_t>(m.revision() - before));
+    }
     planner::Grid g(40, 24, 1.0);
     for (int y = 0; y < 24; ++y)
       for (int x = 0; x < 40; ++x)
@@ -114,7 +116,9 @@ TEST(Memory, LoadsOnlyTheTilesItsLogNamesAndStaysExact) {
     planner::Planner fresh(g, def);
     const planner::PlanResult a = mp.load(m).plan({1, 1}, {38.5, 22.5}), b = fresh.plan({1, 1}, {38.5, 22.5});
     ASSERT_EQ(a.status, b.status) << "batch " << batch;
-    if (a.found()) EXPECT_NEAR(a.length, b.length, 1e-9) << "batch " << batch;
+    if (a.found()) {
+      EXPECT_NEAR(a.length, b.length, 1e-9) << "batch " << batch;
+    }
   }
   EXPECT_FALSE(m.tiles_changed_since(0, tiles));  // compacted: the log no longer reaches back to the start
 }

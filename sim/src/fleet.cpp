@@ -164,9 +164,12 @@ void update_pads(const ScenarioDef& sc, State& st) {
     const Drone& d = st.drones[static_cast<std::size_t>(o)];
     const Phase ph = d.view.phase;
     const bool vertical = ph == Phase::takeoff || ph == Phase::land;
-    // Near the pad in any airborne phase: a drone changing layer over it
-    // (its body out of the plane) still holds it.
-    const bool near_pad = active(ph) && (d.view.position - sc.bases[b].position).norm() < pad_hold_radius(sc);
+    // Near the pad in the plane, or climbing or descending right over it (a
+    // drone changing layer there after takeoff, its body out of the plane):
+    // a drone landing would go through its column.
+    const double to_pad = (d.view.position - sc.bases[b].position).norm();
+    const bool near_pad = (st.physics.drone_enabled(d.view.id) && to_pad < pad_hold_radius(sc)) ||
+                          (sim::vertical(ph) && to_pad < 2 * sc.drone.radius + sc.clearance + 0.5);
     if (!(vertical || near_pad)) st.pad_owner[b] = -1;
   }
 }
@@ -196,8 +199,8 @@ void dispatch(const ScenarioDef& sc, State& st) {
     const auto b = static_cast<std::size_t>(d.view.base);
     if (ph == Phase::idle || ph == Phase::charging) idle.push_back(d.view.id);
     if (ph == Phase::takeoff || ph == Phase::land) pad_busy[b] = 1;  // launching or landing
-    if (active(ph) && ph != Phase::takeoff && ph != Phase::land && !d.outbound && (d.view.position - sc.bases[b].position).norm() < sc.perception_radius)
-      pad_busy[b] = 1;  // coming home, close by (changing layer too)
+    if (st.physics.drone_enabled(d.view.id) && !d.outbound && (d.view.position - sc.bases[b].position).norm() < sc.perception_radius)
+      pad_busy[b] = 1;  // coming home, close by
   }
   if (idle.empty()) return;
   for (std::size_t b = 0; b < sc.bases.size(); ++b)

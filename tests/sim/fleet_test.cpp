@@ -119,16 +119,16 @@ TEST(Fleet, AnAcceptedOrderIsNotPlannedAgainAtRelease) {
   EXPECT_EQ(st.planner_clock.calls_us.size(), 2u);
 }
 
-TEST(Fleet, ADroneChangingLayerOverItsBaseKeepsThePadAndTheLaunchesWaiting) {
-  // East's drone comes home and changes layer 6 m from its pad (its body out
-  // of the plane while it does): it still holds the pad, and no drone
-  // launches from that base under it.
+TEST(Fleet, ADroneChangingLayerOverItsPadKeepsItAndTheLaunchesWaiting) {
+  // East's drone has taken off and climbs on to its layer right over the pad
+  // (its body out of the plane while it does): it still holds the pad, and
+  // no drone launches under it. Changing layer 6 m off, it no longer does.
   const std::string yaml = test::boxes_world(200, 100, {}, "  - {name: east, position: [190, 50], drones: 2}\n") + "layers: [30, 60]\n";
   const ScenarioDef sc = test::scenario(yaml);
   State st(sc);
-  Drone& d = test::put(sc, st, 0, {184, 50}, Phase::perceive, 1);
-  d.outbound = false;
-  start_vertical(st, d, Phase::change_layer, 30);
+  Drone& d = test::put(sc, st, 0, {190.5, 50}, Phase::perceive, 0);
+  d.outbound = true;
+  start_vertical(st, d, Phase::change_layer, 60);
   st.pad_owner[0] = 0;
   update_pads(sc, st);
   EXPECT_EQ(st.pad_owner[0], 0);
@@ -137,6 +137,10 @@ TEST(Fleet, ADroneChangingLayerOverItsBaseKeepsThePadAndTheLaunchesWaiting) {
   dispatch(sc, st);
   EXPECT_EQ(st.drones[1].order, -1);
   EXPECT_EQ(st.drones[1].view.phase, Phase::idle);
+  test::put(sc, st, 0, {184, 50}, Phase::perceive, 0);
+  start_vertical(st, d, Phase::change_layer, 60);
+  update_pads(sc, st);
+  EXPECT_EQ(st.pad_owner[0], -1);
 }
 
 TEST(Fleet, AnOrderCutOffUntilAScheduledRemovalIsHeldThenResumed) {

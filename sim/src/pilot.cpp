@@ -55,20 +55,21 @@ std::optional<Vec2> free_centre_near(const planner::Planner& pl, const Vec2& q) 
 // destination is replaced by the centre (a stop where the next plan can start).
 planner::PlanResult timed_plan(State& st, planner::Planner& pl, const Vec2& a, const Vec2& b) {
   const auto t0 = std::chrono::steady_clock::now();
-  planner::PlanResult r = pl.plan(a, b);
+  Vec2 from = a, to = b;  // the endpoints planned, after any move
+  planner::PlanResult r = pl.plan(from, to);
   for (int fix = 0; fix < 2 && r.status == planner::Status::invalid_endpoint; ++fix) {
     const bool start = r.bad_endpoint == planner::Endpoint::start;
-    const std::optional<Vec2> c = free_centre_near(pl, start ? a : b);
+    const std::optional<Vec2> c = free_centre_near(pl, start ? from : to);
     if (!c) break;
-    planner::PlanResult again = start ? pl.plan(*c, b) : pl.plan(a, *c);
+    (start ? from : to) = *c;
+    planner::PlanResult again = pl.plan(from, to);
     if (again.status == planner::Status::invalid_endpoint && again.bad_endpoint == r.bad_endpoint) break;
-    if (start && again.found()) {
-      again.length += (*c - a).norm();
-      again.waypoints.insert(again.waypoints.begin(), a);
-      again.headings_deg.insert(again.headings_deg.begin(), planner::heading_deg(a, *c));
-    }
     r = std::move(again);
-    if (r.found()) break;
+  }
+  if (r.found() && from != a) {
+    r.length += (from - a).norm();
+    r.waypoints.insert(r.waypoints.begin(), a);
+    r.headings_deg.insert(r.headings_deg.begin(), planner::heading_deg(a, from));
   }
   const double us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
   st.planner_clock.add(us);

@@ -8,6 +8,7 @@ add_executable(planner_tests
   planner/fast_planner_test.cpp
   planner/paper_planner_test.cpp
   planner/svg_test.cpp
+  planner/plane_test.cpp
 )
 target_include_directories(planner_tests PRIVATE ${PROJECT_SOURCE_DIR}/planner/src)
 target_link_libraries(planner_tests PRIVATE autodrone::planner GTest::gtest_main autodrone_warnings)

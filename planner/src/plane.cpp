@@ -68,18 +68,21 @@ PlaneCut cut_plane(const Grid& map, const TiltedPlane& plane, const PlaneCutDef&
   auto last = [&](double m) { return static_cast<int>(std::ceil(m / c - 1e-9)) - 1; };
   for (int j = 0; j < out.grid.height(); ++j) {
     for (int i = 0; i < out.grid.width(); ++i) {
-      double zmin = std::numeric_limits<double>::infinity(), zmax = -zmin;
+      double zmin = std::numeric_limits<double>::infinity();
       Vec2 bmin = Vec2::Constant(std::numeric_limits<double>::infinity()), bmax = -bmin;
       for (int k = 0; k < 4; ++k) {
         const Vec3 q = out.to_world(Vec2((i + (k & 1)) * p, (j + (k >> 1)) * p));
         zmin = std::min(zmin, q.z());
-        zmax = std::max(zmax, q.z());
         bmin = bmin.cwiseMin(q.head<2>());
         bmax = bmax.cwiseMax(q.head<2>());
       }
-      bool blocked = zmin < def.floor_m - 1e-9 || zmax > def.ceiling_m + 1e-9;
-      if (!blocked && std::isfinite(def.disc_radius_m))
-        blocked = (out.to_world(Vec2((i + 0.5) * p, (j + 0.5) * p)).head<2>() - def.disc_centre).norm() > def.disc_radius_m;
+      // The airspace is a band, not an obstacle: a cell leaves it when its
+      // centre does (a drone on the floor can plan from there on a tilted plane).
+      const Vec3 centre = out.to_world(Vec2((i + 0.5) * p, (j + 0.5) * p));
+      bool blocked = centre.z() < def.floor_m - 1e-9 || centre.z() > def.ceiling_m + 1e-9;
+      for (const Vec3& e : def.band_exempt)
+        if (blocked && (out.to_grid(centre) - out.to_grid(e)).norm() <= def.band_exempt_radius_m) blocked = false;
+      if (!blocked && std::isfinite(def.disc_radius_m)) blocked = (centre.head<2>() - def.disc_centre).norm() > def.disc_radius_m;
       // The prisms under the cell's footprint: one whose top (plus the
       // clearance) the plane runs below anywhere there blocks it.
       for (int y = first(bmin.y()); !blocked && y <= last(bmax.y()); ++y)
@@ -119,12 +122,25 @@ PlanesResult plan_on_planes(const Grid& map, const PlanesQuery& q, PlannerDef de
     // The plane's tilt: cos t = cos(angle) cos(slope of S-D).
     if (std::cos(angle * kDeg) * std::cos(line_slope_deg * kDeg) < std::cos(kMaxTiltDeg * kDeg)) continue;
     const TiltedPlane plane = TiltedPlane::through(q.from, q.to, angle);
-    const PlaneCut cut = cut_plane(map, plane, q.cut);
     PlannerDef pd = def;
     pd.clearance_m = q.clearance_m / std::cos(plane.tilt_rad());
+    PlaneCutDef cd = q.cut;
+    cd.band_exempt = {q.from, q.to};
+    cd.band_exempt_radius_m = pd.clearance_m + 2 * cd.cell_m * std::sqrt(2.0);
+    const PlaneCut cut = cut_plane(map, plane, cd);
     Planner pl(cut.grid, pd);
     ++best.planes;
-    const PlanResult r = pl.plan(cut.to_grid(q.from), cut.to_grid(q.to));
+    Vec2 from = cut.to_grid(q.from), to = cut.to_grid(q.to);
+    PlanResult r = pl.plan(from, to);
+    for (int fix = 0; fix < 2 && r.status == Status::invalid_endpoint; ++fix) {
+      const bool start = r.bad_endpoint == Endpoint::start;
+      if (!(start ? q.nudge_start : q.nudge_destination)) break;
+      const std::optional<Vec2> c = free_centre_near(pl, start ? from : to);
+      if (!c) break;
+      (start ? from : to) = *c;
+      r = pl.plan(from, to);
+    }
+    if (r.found() && from != cut.to_grid(q.from)) r.waypoints.insert(r.waypoints.begin(), cut.to_grid(q.from));
     if (!r.found()) {
       (r.status == Status::invalid_endpoint ? refused : no_path) += 1;
       if (first_reason.empty()) first_reason = r.reason;
@@ -135,7 +151,7 @@ PlanesResult plan_on_planes(const Grid& map, const PlanesQuery& q, PlannerDef de
     for (const Vec2& g : r.waypoints) path.push_back(cut.to_world(g));
     // The endpoints are S and D themselves, not their round trip through the plane's frame.
     path.front() = q.from;
-    path.back() = q.to;
+    if (to == cut.to_grid(q.to)) path.back() = q.to;
     bool ok = true;
     double length = 0;
     for (std::size_t k = 0; k + 1 < path.size(); ++k) {

@@ -192,4 +192,25 @@ bool path_is_free(const Grid& grid, std::span<const Vec2> path, bool allow_squee
   return true;
 }
 
+std::optional<Vec2> free_centre_near(const Planner& pl, const Vec2& q) {
+  const Grid& g = pl.search_grid();
+  const double p = g.cell_size();
+  const int cx = static_cast<int>(std::floor(q.x() / p)), cy = static_cast<int>(std::floor(q.y() / p));
+  std::optional<Vec2> best;
+  double best_d = std::numeric_limits<double>::infinity();
+  for (int y = cy - 2; y <= cy + 2; ++y)
+    for (int x = cx - 2; x <= cx + 2; ++x) {
+      if (!g.inside(x, y) || g.blocked(x, y)) continue;
+      const Vec2 c((x + 0.5) * p, (y + 0.5) * p);
+      const double dist = (c - q).norm();
+      if (dist >= best_d) continue;
+      const Vec2 seg[2] = {q, c};
+      if (!path_is_free(pl.grid(), seg, pl.def().allow_squeeze)) continue;
+      best = c;
+      best_d = dist;
+    }
+  return best;
+}
+
+
 }  // namespace autodrone::planner

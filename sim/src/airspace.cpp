@@ -51,6 +51,13 @@ bool ground_free(const State& st, const Vec2& p) {
   return !truth.blocked(x, y);
 }
 
+double roof_at(const State& st, const Vec2& p) {
+  const planner::Grid& truth = st.truth;
+  const double c = truth.cell_size();
+  const int x = std::min(static_cast<int>(p.x() / c), truth.width() - 1), y = std::min(static_cast<int>(p.y() / c), truth.height() - 1);
+  return truth.blocked(x, y) ? truth.obstacle_height(x, y) : 0.0;
+}
+
 bool clear_of_obstacles(const State& st, const Vec2& p, double r) {
   const planner::Grid& truth = st.truth;
   if (p.x() < r || p.y() < r || p.x() > truth.width_m() - r || p.y() > truth.height_m() - r) return false;

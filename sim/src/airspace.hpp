@@ -16,6 +16,9 @@ void build_statics(const ScenarioDef& sc, State& st);
 /// Free at ground level: the cell under p (m) is not blocked.
 bool ground_free(const State& st, const Vec2& p);
 
+/// Height of the obstacle under p (m): 0 on the ground, a roof's altitude on a building.
+double roof_at(const State& st, const Vec2& p);
+
 /// p is at least r m from every blocked cell and from the map's edge.
 bool clear_of_obstacles(const State& st, const Vec2& p, double r);
 

@@ -43,7 +43,14 @@ std::optional<std::string> check_order(const ScenarioDef& sc, State& st, const O
   if (!std::isfinite(o.destination.x()) || !std::isfinite(o.destination.y())) return "destination is not a finite point";
   if (o.destination.x() < 0 || o.destination.y() < 0 || o.destination.x() > truth.width_m() || o.destination.y() > truth.height_m())
     return "destination is outside the map";
-  if (!ground_free(st, o.destination)) return "destination is inside an obstacle";
+  if (!std::isfinite(o.altitude) || o.altitude < 0) return "destination altitude must be a finite number >= 0";
+  const double highest = sc.layer_choice == LayerChoice::planes ? std::max(sc.planes.ceiling, sc.layers.back()) : sc.layers.back();
+  if (o.altitude >= highest)
+    return "destination altitude " + std::to_string(o.altitude) + " m is not below the highest cruise altitude, " + std::to_string(highest) + " m";
+  if (const double roof = roof_at(st, o.destination); roof > o.altitude) {
+    if (roof >= highest) return "destination is inside an obstacle (taller than any cruise altitude)";
+    return "destination is inside an obstacle (its roof is at " + std::to_string(roof) + " m: a drop point there needs an altitude at or above it)";
+  }
   if (!std::isfinite(o.payload)) return "payload is not a finite number";
   if (!(o.payload >= 0)) return "payload must be >= 0";
   if (o.payload > sc.drone.max_payload) return "payload " + std::to_string(o.payload) + " kg exceeds the drones' maximum " + std::to_string(sc.drone.max_payload) + " kg";
@@ -244,7 +251,11 @@ void dispatch(const ScenarioDef& sc, State& st) {
     emit(st, EventType::order_assigned, d.view.id, o.def.id, "", d.view.position);
     o.m.wait_s = st.now - o.def.release;
     o.takeoff_time = st.now;
-    start_vertical(st, d, Phase::takeoff, sc.layers[0]);
+    // Up from the pad to the lowest layer above it (on planes: to the approach altitude over it).
+    const double ground = sc.bases[static_cast<std::size_t>(d.view.base)].altitude, up = cruise_altitude_over(sc, ground);
+    d.layer = sc.layer_choice == LayerChoice::planes ? nearest_layer(sc, up) : layer_above(sc, ground);
+    d.highest_layer = d.layer;
+    start_vertical(st, d, Phase::takeoff, up);
     pad_busy[static_cast<std::size_t>(d.view.base)] = 1;
     st.pad_owner[static_cast<std::size_t>(d.view.base)] = d.view.id;
     emit(st, EventType::takeoff, d.view.id, o.def.id, "", d.view.position);

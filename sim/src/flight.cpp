@@ -86,11 +86,40 @@ bool climb_step(const ScenarioDef& sc, State& st, Drone& d) {
   return false;
 }
 
+double pad_altitude(const ScenarioDef& sc, const State& st, const Drone& d) {
+  if (d.outbound && d.order >= 0) return st.orders[static_cast<std::size_t>(d.order)].def.altitude;
+  return sc.bases[static_cast<std::size_t>(d.view.base)].altitude;
+}
+
+int layer_above(const ScenarioDef& sc, double z) {
+  for (std::size_t k = 0; k < sc.layers.size(); ++k)
+    if (sc.layers[k] > z) return static_cast<int>(k);
+  return static_cast<int>(sc.layers.size()) - 1;
+}
+
+int nearest_layer(const ScenarioDef& sc, double z) {
+  std::size_t best = 0;
+  for (std::size_t k = 1; k < sc.layers.size(); ++k)
+    if (std::abs(sc.layers[k] - z) < std::abs(sc.layers[best] - z)) best = k;
+  return static_cast<int>(best);
+}
+
+double approach_altitude(const ScenarioDef& sc, double z) {
+  return std::clamp(z + sc.drone.radius + sc.clearance + 1.0, sc.planes.floor, sc.planes.ceiling);
+}
+
+double cruise_altitude_over(const ScenarioDef& sc, double z, int layer) {
+  if (sc.layer_choice == LayerChoice::planes) return approach_altitude(sc, z);
+  return sc.layers[static_cast<std::size_t>(layer < 0 ? layer_above(sc, z) : layer)];
+}
+
 void set_layer(const ScenarioDef& sc, State& st, Drone& d, int layer) {
   d.layer = layer;
   d.view.altitude = sc.layers[static_cast<std::size_t>(layer)];
   d.view.vertical_speed = 0;
-  st.physics.set_drone_layer(d.view.id, layer);
+  // On planes a drone flies at any altitude: Box2D's per-layer filtering
+  // cannot see its contacts, the 3D accounting counts them all.
+  st.physics.set_drone_layer(d.view.id, sc.layer_choice == LayerChoice::planes ? -1 : layer);
 }
 
 void fail(State& st, Drone& d, const std::string& why) {
@@ -127,8 +156,9 @@ void arrive(const ScenarioDef& sc, State& st, Drone& d) {
         return;
       }
   }
-  const double down = vertical_seconds(d.view.altitude, sc.drone.descent_rate, a);
-  const double vertical = d.outbound ? down + kDeliverSeconds + vertical_seconds(d.view.altitude, sc.drone.climb_rate, a) : down;
+  const double pad = pad_altitude(sc, st, d), drop = std::max(0.0, d.view.altitude - pad);
+  const double down = vertical_seconds(drop, sc.drone.descent_rate, a);
+  const double vertical = d.outbound ? down + kDeliverSeconds + vertical_seconds(drop, sc.drone.climb_rate, a) : down;
   if (sc.avoidance && !column_clear(sc, st, d, vertical)) {
     // The routes are published, so the wait is known: hover until the
     // column will be clear for the whole way down (and up). A destination
@@ -144,7 +174,7 @@ void arrive(const ScenarioDef& sc, State& st, Drone& d) {
     start_phase(st, d, Phase::perceive, from ? *from : sc.perception_time);
     return;
   }
-  start_vertical(st, d, d.outbound ? Phase::descend : Phase::land, 0.0);
+  start_vertical(st, d, d.outbound ? Phase::descend : Phase::land, pad);
 }
 
 }  // namespace
@@ -208,8 +238,9 @@ void timed_phase_done(const ScenarioDef& sc, State& st, Drone& d) {
     case Phase::takeoff:
       // Coming up into a layer beside a drone that is there: hover a second
       // more, unless a mover is coming (then it takes the layer, and gets out of the way there).
-      if (sc.avoidance && layer_taken_here(sc, st, d, 0) && !hover_threatened(sc, st, d)) { d.phase_until = st.now + 1.0; break; }
-      set_layer(sc, st, d, 0);
+      if (sc.avoidance && layer_taken_here(sc, st, d, static_cast<std::size_t>(d.layer)) && !hover_threatened(sc, st, d)) { d.phase_until = st.now + 1.0; break; }
+      set_layer(sc, st, d, d.layer);
+      if (sc.layer_choice == LayerChoice::planes) d.view.altitude = d.z_target;  // the approach altitude over the pad, not a layer's
       start_phase(st, d, Phase::perceive, sc.perception_time);
       break;
     case Phase::perceive: perceive_and_plan(sc, st, d); break;
@@ -218,7 +249,7 @@ void timed_phase_done(const ScenarioDef& sc, State& st, Drone& d) {
       record_delivery(sc, st, d);
       d.view.payload = 0;
       st.physics.set_drone_mass(d.view.id, mass(sc, d));
-      start_vertical(st, d, Phase::climb, sc.layers[static_cast<std::size_t>(d.layer)]);
+      start_vertical(st, d, Phase::climb, cruise_altitude_over(sc, d.view.altitude, d.layer));
       break;
     case Phase::climb:
       if (sc.avoidance && layer_taken_here(sc, st, d, static_cast<std::size_t>(d.layer)) && !hover_threatened(sc, st, d)) {

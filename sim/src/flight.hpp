@@ -36,6 +36,26 @@ void start_vertical(State& st, Drone& d, Phase p, double z);
 /// to stop there. True once there (z on the target, vz = 0).
 bool climb_step(const ScenarioDef& sc, State& st, Drone& d);
 
+/// Where the drone's way down ends, m: the order's drop point on the way out,
+/// its base's pad on the way home (0 on the ground, a roof's pad above it).
+double pad_altitude(const ScenarioDef& sc, const State& st, const Drone& d);
+
+/// The lowest cruise layer above altitude `z` m (the first a drone on a pad
+/// there climbs to; the highest if none is above it).
+int layer_above(const ScenarioDef& sc, double z);
+
+/// The layer nearest altitude `z` m (the memory a drone flying planes plans its stops through).
+int nearest_layer(const ScenarioDef& sc, double z);
+
+/// layer_choice planes: the altitude a drone hovers at over a pad at `z` m
+/// (its own radius, the clearance and a metre above it, within the planes'
+/// airspace): where a plane leg to it ends and the takeoff from it stops.
+double approach_altitude(const ScenarioDef& sc, double z);
+
+/// The altitude a takeoff or a delivery's climb from a pad at `z` m goes up
+/// to: on layers, the layer given (or the lowest above the pad for -1); on planes, the approach altitude.
+double cruise_altitude_over(const ScenarioDef& sc, double z, int layer = -1);
+
 /// Puts the drone on cruise layer `layer`: its altitude and collision filter.
 void set_layer(const ScenarioDef& sc, State& st, Drone& d, int layer);
 

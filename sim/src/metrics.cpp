@@ -77,7 +77,8 @@ void check_conflicts(const ScenarioDef& sc, State& st) {
   constexpr double kPositionTolerance = 0.05;  // m
   const double r = sc.drone.radius, sep = 2 * r + sc.clearance, keep = r + sc.clearance - kPositionTolerance;
   auto airborne = [&](const Drone& d) { return active(d.view.phase) && d.view.altitude > 0; };
-  auto in_plane = [&](const Drone& d) { return st.physics.drone_enabled(d.view.id); };
+  // Box2D sees a drone's contacts while it flies in the plane of its layer (never on planes: see set_layer).
+  auto in_plane = [&](const Drone& d) { return st.physics.drone_enabled(d.view.id) && sc.layer_choice != LayerChoice::planes; };
   std::vector<std::pair<int, int>> separated, touching, near_obstacle, hitting;
   // Other is the moving obstacle's index, or -1 for the static obstacles.
   for (const Drone& a : st.drones) {

@@ -84,7 +84,7 @@ const std::vector<Mover>& movers_for(const ScenarioDef& sc, const State& st, con
     const bool enabled = st.physics.drone_enabled(o.view.id);
     const bool column = sim::vertical(ph) || ph == Phase::deliver ||
                         (enabled && o.over_base && st.pad_owner[static_cast<std::size_t>(o.view.base)] == o.view.id);
-    if ((enabled && o.view.altitude == altitude) || column)
+    if ((enabled && std::abs(o.view.altitude - altitude) < sc.vertical_separation) || column)
       out.push_back({o.view.position, o.view.velocity, sc.drone.radius, sc.drone.radius, o.view.velocity.norm(), &o});
   });
   return out;

@@ -76,7 +76,9 @@ class Physics {
   void place_drone(int id, const Vec2& at);
   /// Sets the drone's mass (kg), scaling its rotational inertia alike.
   void set_drone_mass(int id, double mass);
-  /// Puts the drone on cruise layer `layer` (0-based) for collision filtering.
+  /// Puts the drone on cruise layer `layer` (0-based) for collision filtering;
+  /// -1: it collides with nothing in Box2D (flight off the layers, where the
+  /// 3D accounting alone counts its contacts).
   void set_drone_layer(int id, int layer);
 
   /// Advances the world by dt seconds (velocity-controlled flight: few solver iterations).

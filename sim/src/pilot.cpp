@@ -7,7 +7,10 @@
 #include "fleet.hpp"
 #include "flight.hpp"
 #include "perception.hpp"
+#include "movers.hpp"
 #include "traffic.hpp"
+
+#include "autodrone/planner/plane.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -22,32 +25,6 @@ namespace {
 constexpr int kMaxWaits = 30;  // waits for movers in a row; then take the way round
 constexpr int kMaxForgottenTries = 20;  // legs of a journey planned with old blockages forgotten
 
-// The centre of a free cell of the search grid next to q (within two cells),
-// reached from q without entering an obstacle, nearest first; none if there
-// is none. The planner inflates whole cells, conservatively: a point a
-// clearance away from every obstacle can still lie in an inflated cell (a
-// stop on the edge of the inflated region, the same point rounded in another
-// grid's frame), where a plan would refuse to start although the drone is clear.
-std::optional<Vec2> free_centre_near(const planner::Planner& pl, const Vec2& q) {
-  const planner::Grid& g = pl.search_grid();
-  const double p = g.cell_size();
-  const int cx = static_cast<int>(std::floor(q.x() / p)), cy = static_cast<int>(std::floor(q.y() / p));
-  std::optional<Vec2> best;
-  double best_d = std::numeric_limits<double>::infinity();
-  for (int y = cy - 2; y <= cy + 2; ++y)
-    for (int x = cx - 2; x <= cx + 2; ++x) {
-      if (!g.inside(x, y) || g.blocked(x, y)) continue;
-      const Vec2 c((x + 0.5) * p, (y + 0.5) * p);
-      const double dist = (c - q).norm();
-      if (dist >= best_d) continue;
-      const Vec2 seg[2] = {q, c};
-      if (!planner::path_is_free(pl.grid(), seg, pl.def().allow_squeeze)) continue;
-      best = c;
-      best_d = dist;
-    }
-  return best;
-}
-
 // A query whose wall time counts toward the planner's figures and the leg's
 // cost. An endpoint the planner refuses only for its whole-cell inflation is
 // moved to the free cell centre next to it (free_centre_near): the start is
@@ -59,7 +36,7 @@ planner::PlanResult timed_plan(State& st, planner::Planner& pl, const Vec2& a, c
   planner::PlanResult r = pl.plan(from, to);
   for (int fix = 0; fix < 2 && r.status == planner::Status::invalid_endpoint; ++fix) {
     const bool start = r.bad_endpoint == planner::Endpoint::start;
-    const std::optional<Vec2> c = free_centre_near(pl, start ? from : to);
+    const std::optional<Vec2> c = planner::free_centre_near(pl, start ? from : to);
     if (!c) break;
     (start ? from : to) = *c;
     planner::PlanResult again = pl.plan(from, to);
@@ -88,6 +65,9 @@ planner::PlannerDef window_planner_def(const ScenarioDef& sc) {
 // change of altitude climbs or descends through while it does.
 bool layer_open(const ScenarioDef& sc, const State& st, const Drone& d, std::size_t layer) {
   if (!can_start(sc, st, d, sc.layers[layer])) return false;
+  // A drop point above the ground (a roof's pad) is come down to, never up
+  // to: with it in sight, the layers below it are not taken.
+  if (d.outbound && sc.layers[layer] < pad_altitude(sc, st, d) && (d.goal - d.view.position).norm() <= sc.perception_radius) return false;
   if (sc.layers[layer] == d.view.altitude || !sc.avoidance) return true;
   const double dz = sc.layers[layer] - d.view.altitude;
   const double change_s = altitude_change_seconds(sc, dz);
@@ -97,6 +77,10 @@ bool layer_open(const ScenarioDef& sc, const State& st, const Drone& d, std::siz
     if (sc.layers[k] >= lo && sc.layers[k] <= hi && static_cast<int>(k) != d.layer && layer_taken_here(sc, st, d, k)) return false;
   return column_clear(sc, st, d, change_s, lo);
 }
+
+// Flies `plan` from here (a plane leg at once; a level one after any change
+// to `layer`'s altitude), counting the planner time since clock_at_start.
+void start_leg(const ScenarioDef& sc, State& st, Drone& d, LegPlan plan, int layer, double clock_at_start);
 
 LegPlan failed(std::uint32_t bits, std::string planner_reason = {}) {
   LegPlan p;
@@ -232,7 +216,19 @@ void head_home(const ScenarioDef& sc, Drone& d) {
   d.forgotten_tries = 0;
 }
 
-LegPlan leg_toward_goal(const ScenarioDef& sc, State& st, Drone& d, std::size_t layer) {
+namespace {
+
+// The route through the memory of `layer` to the goal, and where it leaves the window.
+struct RouteExit {
+  bool found = false;
+  double route_m = std::numeric_limits<double>::infinity();  // the whole route's length
+  Vec2 exit{0, 0};     // where it leaves the window (a little inside its edge), or the goal
+  bool to_goal = true; // the goal is in the window on the route
+  double prefix = 0;   // the route's length up to the exit
+};
+
+RouteExit route_exit(const ScenarioDef& sc, State& st, Drone& d, std::size_t layer) {
+  RouteExit out;
   planner::PlanResult route = timed_plan(st, memory(sc, st, d, layer), d.view.position, d.goal);
   if (route.status == planner::Status::unreachable && d.forgotten_tries < kMaxForgottenTries) {
     // The memory can be wrong: what it saw blocked may be gone (a street
@@ -245,18 +241,17 @@ LegPlan leg_toward_goal(const ScenarioDef& sc, State& st, Drone& d, std::size_t 
       if (route.found()) ++d.forgotten_tries;
     }
   }
-  if (!route.found()) {
-    LegPlan out = failed(LegStatus::no_route);
-    out.route_m = std::numeric_limits<double>::infinity();
-    return out;
-  }
+  if (!route.found()) return out;
+  out.found = true;
+  out.route_m = route.length;
   // Where the route leaves the window (a little inside its edge).
   const double q = st.truth.cell_size() / st.refine, R = sc.perception_radius;
   const double rho = std::max(q, R - (sc.drone.radius + sc.clearance) - 3 * q);
   const Vec2 c = d.view.position;
-  Vec2 exit = d.goal;
-  bool to_goal = true;
-  double prefix = 0;  // length of the route up to the exit
+  Vec2& exit = out.exit;
+  exit = d.goal;
+  bool& to_goal = out.to_goal;
+  double& prefix = out.prefix;
   for (std::size_t i = 0; i + 1 < route.waypoints.size(); ++i) {
     const Vec2 a = route.waypoints[i], b = route.waypoints[i + 1];
     if ((b - c).norm() <= rho) { prefix += (b - a).norm(); continue; }
@@ -269,6 +264,21 @@ LegPlan leg_toward_goal(const ScenarioDef& sc, State& st, Drone& d, std::size_t 
     to_goal = false;
     break;
   }
+  return out;
+}
+
+}  // namespace
+
+LegPlan leg_toward_goal(const ScenarioDef& sc, State& st, Drone& d, std::size_t layer) {
+  const RouteExit ex = route_exit(sc, st, d, layer);
+  if (!ex.found) {
+    LegPlan out = failed(LegStatus::no_route);
+    out.route_m = std::numeric_limits<double>::infinity();
+    return out;
+  }
+  const Vec2 exit = ex.exit;
+  const bool to_goal = ex.to_goal;
+  const double prefix = ex.prefix, q = st.truth.cell_size() / st.refine;
   const Window w = perceive(sc, st, d, sc.layers[layer], sc.avoidance);
   planner::Planner pl(w.grid, window_planner_def(sc));
   planner::PlanResult leg = timed_plan(st, pl, d.view.position - w.origin, exit - w.origin);
@@ -278,7 +288,7 @@ LegPlan leg_toward_goal(const ScenarioDef& sc, State& st, Drone& d, std::size_t 
   // just perceived), so the comparison needs no second plan.
   const std::uint32_t movers_only = !leg.found() || leg.length > 1.2 * prefix + 2 * q ? LegStatus::movers_only : 0u;
   LegPlan out;
-  out.route_m = route.length;
+  out.route_m = ex.route_m;
   if (!leg.found()) {
     out.status.bits = LegStatus::failure | movers_only;
     if (leg.status == planner::Status::invalid_endpoint) {
@@ -291,6 +301,83 @@ LegPlan leg_toward_goal(const ScenarioDef& sc, State& st, Drone& d, std::size_t 
   }
   out.status.bits = LegStatus::success | movers_only | (to_goal ? LegStatus::to_goal : 0u);
   out.waypoints = std::move(leg.waypoints);
+  return out;
+}
+
+LegPlan plane_leg(const ScenarioDef& sc, State& st, Drone& d) {
+  // The stop comes from the memory of the layer nearest the drone, or of the
+  // lowest one above the goal's pad if that is higher (below it, the goal is inside its building).
+  // And never one on which the drone itself stands inside a building (hovering over a roof's pad).
+  const auto layer = static_cast<std::size_t>(std::max({nearest_layer(sc, d.view.altitude), layer_above(sc, pad_altitude(sc, st, d)),
+                                                        layer_above(sc, roof_at(st, d.view.position))}));
+  const RouteExit ex = route_exit(sc, st, d, layer);
+  if (!ex.found) {
+    LegPlan out = failed(LegStatus::no_route);
+    out.route_m = std::numeric_limits<double>::infinity();
+    return out;
+  }
+  const double z_goal = approach_altitude(sc, pad_altitude(sc, st, d));
+  const double share = ex.to_goal ? 1.0 : std::min(1.0, ex.prefix / std::max(ex.route_m, 1e-9));
+  const double R = sc.perception_radius, keep = sc.drone.radius + sc.clearance;
+  const Vec2 c = d.view.position;
+  const double up = sc.drone.climb_rate / sc.drone.cruise_speed, down = sc.drone.descent_rate / sc.drone.cruise_speed;
+  // A stop's altitude: its share of the way to the goal's approach altitude,
+  // as far as the climb or descent rate allows over the leg (nine tenths of
+  // it, for the way round obstacles).
+  const double across = (ex.exit - c).norm(), along = (z_goal - d.view.altitude) * share;
+  const double dz = ex.to_goal ? along : std::clamp(along, -0.9 * down * across, 0.9 * up * across);
+  planner::PlanesQuery q;
+  q.from = {c.x(), c.y(), d.view.altitude};
+  q.to = {ex.exit.x(), ex.exit.y(), d.view.altitude + dz};
+  q.nudge_start = true;
+  q.nudge_destination = !ex.to_goal;
+  q.max_angle_deg = sc.planes.max_angle_deg;
+  q.step_deg = sc.planes.step_deg;
+  q.cut.cell_m = st.truth.cell_size() / st.refine;
+  q.cut.floor_m = sc.planes.floor;
+  q.cut.ceiling_m = sc.planes.ceiling;
+  q.cut.vertical_clearance_m = keep;
+  q.cut.xy_min = (c - Vec2(R, R)).cwiseMax(Vec2(0, 0));
+  q.cut.xy_max = (c + Vec2(R, R)).cwiseMin(Vec2(st.truth.width_m(), st.truth.height_m()));
+  q.cut.disc_centre = c;
+  q.cut.disc_radius_m = R;
+  q.clearance_m = keep;
+  q.max_climb_slope = up;
+  q.max_descent_slope = down;
+  // The moving obstacles where they will be while the drone flies the leg
+  // (sampled every second along their routes, grown by a metre), as in the window.
+  const double horizon = 1.5 * R / sc.drone.cruise_speed + 2.0;
+  for (const Moving& m : st.moving) {
+    if ((m.pos - c).norm() > R + m.def.speed * horizon + std::hypot(m.def.width, m.def.depth)) continue;
+    const double hx = m.def.width / 2 + 1.0, hy = m.def.depth / 2 + 1.0;
+    for (double t = 0; t <= horizon + 1e-9; t += 1.0) {
+      const Vec2 at = route_position_after(m, t);
+      q.cut.extra.push_back({{{at.x() - hx, at.y() - hy}, {at.x() + hx, at.y() - hy}, {at.x() + hx, at.y() + hy}, {at.x() - hx, at.y() + hy}}, m.def.height});
+    }
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  planner::PlanesResult r = planner::plan_on_planes(st.truth, q, window_planner_def(sc));
+  if (!r.found() && !ex.to_goal && std::abs(q.to.z() - sc.layers[layer]) > 1e-9) {
+    // The stop may lie over something taller than the altitude on the way:
+    // on the layer whose memory chose it, it is known clear.
+    q.to.z() = sc.layers[layer];
+    r = planner::plan_on_planes(st.truth, q, window_planner_def(sc));
+  }
+  const double us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
+  st.planner_clock.add(us);
+  st.planner_clock.leg_us += us;
+  if (!r.found()) {
+    LegPlan out = failed(LegStatus::invalid_endpoint, r.reason);
+    out.route_m = ex.route_m;
+    return out;
+  }
+  LegPlan out;
+  out.status.bits = LegStatus::success | (ex.to_goal ? LegStatus::to_goal : 0u);
+  out.route_m = ex.route_m;
+  for (const planner::Vec3& w : r.waypoints) {
+    out.waypoints.emplace_back(w.x(), w.y());
+    out.z.push_back(w.z());
+  }
   return out;
 }
 
@@ -345,7 +432,17 @@ void perceive_and_plan(const ScenarioDef& sc, State& st, Drone& d) {
   const std::vector<int> counts = remember(sc, st, d);
   int layer = d.layer;
   const double cell = st.truth.cell_size() / st.refine;
-  if (sc.layer_by_fewest_cells) {
+  if (sc.layer_choice == LayerChoice::planes && !d.retrace && (d.goal - d.view.position).norm() > 0.01) {
+    // The paper's alternative: the shortest of the rotated planes, flown with
+    // z changing along the leg. None feasible here: a layer, as below.
+    LegPlan on_plane = plane_leg(sc, st, d);
+    if (on_plane.status.succeeded()) {
+      start_leg(sc, st, d, std::move(on_plane), nearest_layer(sc, d.view.altitude), clock_at_start);
+      return;
+    }
+    emit(st, EventType::replanned, d.view.id, d.view.order, "no plane holds a feasible leg: changing to a layer (" + on_plane.status.reason() + ")", d.view.position);
+  }
+  if (sc.layer_choice != LayerChoice::shortest) {
     // The paper's heuristic: the altitude whose window has the fewest obstacle
     // cells, a change of altitude counted as the cells of flight its energy buys.
     double best = std::numeric_limits<double>::infinity();
@@ -468,17 +565,31 @@ void perceive_and_plan(const ScenarioDef& sc, State& st, Drone& d) {
     if (!greedy.status.succeeded()) { fail(st, d, why.empty() ? greedy.status.reason() : why); return; }
     plan = std::move(greedy);
   }
+  start_leg(sc, st, d, std::move(plan), layer, clock_at_start);
+}
+
+namespace {
+
+void start_leg(const ScenarioDef& sc, State& st, Drone& d, LegPlan plan, int layer, double clock_at_start) {
   ++st.layer_choices[static_cast<std::size_t>(layer)];
   d.highest_layer = std::max(d.highest_layer, layer);
+  for (double z : plan.z) d.highest_layer = std::max(d.highest_layer, layer_above(sc, z - 1e-9));
   ++d.replans;
   d.waits = 0;
   d.final_leg = plan.status.has(LegStatus::to_goal);
   d.waypoints = std::move(plan.waypoints);
+  d.waypoint_z = std::move(plan.z);
   d.plan_us = st.planner_clock.leg_us - clock_at_start;
   d.plan_map = st.map_version;
   ++d.plan_version;
   d.next_index = 1;
   emit(st, EventType::replanned, d.view.id, d.view.order, d.final_leg ? "to goal" : "to stop", d.waypoints.back());
+  if (!d.waypoint_z.empty()) {
+    // A plane leg starts where the drone is, at its altitude.
+    d.layer = layer;
+    start_phase(st, d, Phase::cruise, 0);
+    return;
+  }
   const double z = sc.layers[static_cast<std::size_t>(layer)];
   if (z != d.view.altitude) {
     // The paper's rule: altitude changes only at a stop. It climbs or
@@ -496,5 +607,7 @@ void perceive_and_plan(const ScenarioDef& sc, State& st, Drone& d) {
   set_layer(sc, st, d, layer);
   start_phase(st, d, Phase::cruise, 0);
 }
+
+}  // namespace
 
 }  // namespace autodrone::sim

@@ -39,6 +39,7 @@ struct LegStatus {
 struct LegPlan {
   LegStatus status;
   std::vector<Vec2> waypoints;
+  std::vector<double> z;  ///< on a plane leg, the altitude of each waypoint (m); empty: flown level
   double route_m = 0;  ///< the way round the static world on the layer, as perceived (infinite without one)
 };
 
@@ -46,6 +47,17 @@ struct LegPlan {
 /// unseen taken as free) to the goal, flown as far as it stays in the window;
 /// the leg itself is planned in the window, with movers where they will be.
 LegPlan leg_toward_goal(const ScenarioDef& sc, State& st, Drone& d, std::size_t layer);
+
+/// layer_choice planes, the paper's alternative: the shortest of the planes
+/// through the drone (S) and the next stop, rotated about the line joining
+/// them (planner/plane.hpp), cut through the window as perceived, with the
+/// moving obstacles where they will be. The next stop is where the route
+/// through the memory (of the layer nearest its altitude) leaves the window,
+/// at the altitude that brings it to the goal's approach altitude in
+/// proportion to the way covered (the goal itself when in the window). Fails
+/// when no plane holds a feasible leg (too steep for the climb or descent
+/// rate, or blocked); the caller then changes to a layer as fewest_cells does.
+LegPlan plane_leg(const ScenarioDef& sc, State& st, Drone& d);
 
 /// The next leg home by the way the drone came (its trail since it left the
 /// base, known free): to the earliest point of the trail that the trail

@@ -85,7 +85,27 @@ struct Field {
     if (!node.IsSequence() || node.size() != 2) fail("expected a point [x, y] in metres");
     return {at(0).number(), at(1).number()};
   }
+  /// [x, y] or [x, y, z] (z: altitude, m, >= 0; 0 when left out).
+  Vec2 point_at_altitude(double& z) const {
+    if (!node.IsSequence() || (node.size() != 2 && node.size() != 3)) fail("expected a point [x, y] or [x, y, z] in metres");
+    z = node.size() == 3 ? at(2).number(0.0, 10000.0) : 0.0;
+    return {at(0).number(), at(1).number()};
+  }
 };
+
+// A point on a building must be at or above its roof (a rooftop pad); one on
+// the ground must not be under one.
+void check_not_under_a_roof(const Field& f, const Vec2& p, double z, const planner::Grid& map) {
+  const double c = map.cell_size();
+  const int cx = std::min(static_cast<int>(p.x() / c), map.width() - 1), cy = std::min(static_cast<int>(p.y() / c), map.height() - 1);
+  if (!map.blocked(cx, cy) || map.obstacle_height(cx, cy) <= z) return;
+  const double roof = map.obstacle_height(cx, cy);
+  std::ostringstream os;
+  os << "is inside an obstacle";
+  if (roof < 1e8) os << " (its roof is at " << roof << " m: give the altitude, [x, y, z] with z >= " << roof << ")";
+  else os << " (taller than any altitude)";
+  f.fail(os.str());
+}
 
 void check_inside(const Field& f, const Vec2& p, const planner::Grid& map) {
   if (p.x() < 0 || p.y() < 0 || p.x() > map.width_m() || p.y() > map.height_m()) {
@@ -120,9 +140,10 @@ OrderDef read_order(const Field& f, const planner::Grid& map) {
   OrderDef o;
   if (!f.has("id")) f.fail("an order needs an id");
   o.id = f["id"].text();
-  if (!f.has("to")) f.fail("an order needs to: [x, y]");
-  o.destination = f["to"].point();
+  if (!f.has("to")) f.fail("an order needs to: [x, y] or [x, y, z]");
+  o.destination = f["to"].point_at_altitude(o.altitude);
   check_inside(f["to"], o.destination, map);
+  if (o.altitude > 0) check_not_under_a_roof(f["to"], o.destination, o.altitude, map);
   o.payload = f.number_or("payload", 0.5, 0.0, 1000.0);
   o.release = f.number_or("release", 0.0, 0.0);
   if (f.has("deadline")) o.deadline = f["deadline"].number(0.0);
@@ -182,18 +203,15 @@ void read_bases(const Field& top, ScenarioDef& s) {
   const Field bases = top["bases"];
   bases.expect_seq();
   if (bases.size() == 0) bases.fail("needs at least one base");
-  const double cell = s.map.cell_size();
   for (std::size_t i = 0; i < bases.size(); ++i) {
     const Field b = bases.at(i);
     b.expect_map({"name", "position", "drones", "chargers"});
     BaseDef base;
     base.name = b.has("name") ? b["name"].text() : "base" + std::to_string(i);
-    if (!b.has("position")) b.fail("needs position: [x, y]");
-    base.position = b["position"].point();
+    if (!b.has("position")) b.fail("needs position: [x, y] or [x, y, z]");
+    base.position = b["position"].point_at_altitude(base.altitude);
     check_inside(b["position"], base.position, s.map);
-    const int cx = static_cast<int>(base.position.x() / cell), cy = static_cast<int>(base.position.y() / cell);
-    if (s.map.blocked(std::min(cx, s.map.width() - 1), std::min(cy, s.map.height() - 1)))
-      b["position"].fail("is inside an obstacle");
+    check_not_under_a_roof(b["position"], base.position, base.altitude, s.map);
     base.drones = b.has("drones") ? b["drones"].integer(0, 100000) : 1;
     base.chargers = b.has("chargers") ? b["chargers"].integer(0, 100000) : base.drones;
     s.bases.push_back(base);
@@ -239,10 +257,44 @@ std::vector<double> read_layers(const Field& l) {
   return layers;
 }
 
-bool read_layer_choice(const Field& f) {
+LayerChoice read_layer_choice(const Field& f) {
   const std::string c = f.text();
-  if (c != "fewest_cells" && c != "shortest") f.fail("expected fewest_cells or shortest");
-  return c == "fewest_cells";
+  if (c == "fewest_cells") return LayerChoice::fewest_cells;
+  if (c == "shortest") return LayerChoice::shortest;
+  if (c == "planes") return LayerChoice::planes;
+  f.fail("expected fewest_cells, shortest or planes");
+}
+
+// planes: {max_angle_deg, step_deg, floor, ceiling}; the airspace defaults to the layers' span.
+void read_planes(const Field& f, ScenarioDef& s) {
+  f.expect_map({"max_angle_deg", "step_deg", "floor", "ceiling"});
+  PlanesDef& p = s.planes;
+  p.max_angle_deg = f.number_or("max_angle_deg", p.max_angle_deg, 0.0, 60.0);
+  p.step_deg = f.number_or("step_deg", p.step_deg, 0.1, 60.0);
+  if (f.has("max_angle_deg") && p.step_deg > p.max_angle_deg && p.max_angle_deg > 0) f["step_deg"].fail("is larger than max_angle_deg");
+  p.floor = f.number_or("floor", -1, 1.0, 10000.0);
+  p.ceiling = f.number_or("ceiling", -1, 1.0, 10000.0);
+}
+
+// After the layers, the planes and the points are all read: the airspace
+// resolved, and every point below the highest altitude a drone flies at.
+void check_airspace(const Field& top, ScenarioDef& s) {
+  PlanesDef& p = s.planes;
+  if (p.floor < 0) p.floor = s.layers.front();
+  if (p.ceiling < 0) p.ceiling = std::max(s.layers.back(), p.floor);
+  if (p.ceiling < p.floor) top["planes"]["ceiling"].fail("is below the floor");
+  const double highest = s.layer_choice == LayerChoice::planes ? std::max(p.ceiling, s.layers.back()) : s.layers.back();
+  auto check = [&](const Field& f, double z) {
+    if (z >= highest) {
+      std::ostringstream os;
+      os << "altitude " << z << " m is not below the highest cruise altitude, " << highest << " m";
+      f.fail(os.str());
+    }
+  };
+  for (std::size_t i = 0; i < s.bases.size(); ++i) check(top["bases"].at(i)["position"], s.bases[i].altitude);
+  if (top.has("orders"))
+    for (std::size_t i = 0; i < top["orders"].size(); ++i)
+      if (top["orders"].at(i).has("to")) check(top["orders"].at(i)["to"], s.orders[i].altitude);
 }
 
 bool read_traffic(const Field& f) {
@@ -380,7 +432,7 @@ ScenarioDef parse_scenario(const std::string& text, const std::string& source, c
   }
   const Field top{root, "", &source};
   top.expect_map({"name", "seed", "step_hz", "end_time", "world", "map", "bases", "drone", "perception", "layers", "layer_choice",
-                  "clearance", "memory", "traffic", "vertical_separation", "orders", "order_stream", "moving_obstacles", "events", "expect"});
+                  "planes", "clearance", "memory", "traffic", "vertical_separation", "orders", "order_stream", "moving_obstacles", "events", "expect"});
   ScenarioDef s;
   s.source = source;
   // The scalars, then the sections in the order they depend on each other
@@ -394,7 +446,8 @@ ScenarioDef parse_scenario(const std::string& text, const std::string& source, c
   if (top.has("drone")) read_drone(top["drone"], s.drone);
   if (top.has("perception")) read_perception(top["perception"], s);
   if (top.has("layers")) s.layers = read_layers(top["layers"]);
-  if (top.has("layer_choice")) s.layer_by_fewest_cells = read_layer_choice(top["layer_choice"]);
+  if (top.has("layer_choice")) s.layer_choice = read_layer_choice(top["layer_choice"]);
+  if (top.has("planes")) read_planes(top["planes"], s);
   s.clearance = top.number_or("clearance", s.clearance, 0.0, 100);
   if (top.has("memory")) read_memory(top["memory"], s);
   if (top.has("traffic")) s.avoidance = read_traffic(top["traffic"]);
@@ -405,6 +458,7 @@ ScenarioDef parse_scenario(const std::string& text, const std::string& source, c
   if (top.has("moving_obstacles")) read_moving_obstacles(top["moving_obstacles"], s);
   if (top.has("events")) read_events(top["events"], s, ids);
   if (top.has("expect")) s.expect = read_expect(top["expect"]);
+  check_airspace(top, s);
   return s;
 }
 

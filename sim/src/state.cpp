@@ -46,6 +46,7 @@ State::State(const ScenarioDef& sc)
       d.view.id = physics.add_drone(sc.bases[b].position, sc.drone.radius, sc.drone.empty_mass);
       d.view.base = static_cast<int>(b);
       d.view.position = sc.bases[b].position;
+      d.view.altitude = sc.bases[b].altitude;
       d.view.battery_wh = sc.drone.battery_wh;
       drones.push_back(std::move(d));
     }

@@ -55,6 +55,7 @@ struct Drone {
   bool outbound = false;           // flying to the destination (else home)
   Vec2 goal{0, 0};
   std::vector<Vec2> waypoints;     // the leg being flown, world metres
+  std::vector<double> waypoint_z;  // altitudes of its waypoints on a plane leg (layer_choice planes), m; empty: flown level
   std::size_t next_index = 0;      // index into waypoints of the one it flies to
   bool final_leg = false;          // the leg ends at the goal
   std::vector<Vec2> stops;         // stops of this journey

@@ -184,6 +184,7 @@ bool evade(const ScenarioDef& sc, State& st, Drone& d, const char* why) {
     return false;
   }
   d.waypoints = {d.view.position, target};
+  d.waypoint_z.clear();  // flown level, at the altitude it is at
   d.plan_us = 0;
   ++d.plan_version;
   d.next_index = 1;
@@ -221,7 +222,7 @@ void give_way(const ScenarioDef& sc, State& st, Drone& d) {
   // dead in its way, as the in-flight check stops a drone).
   std::vector<std::pair<const Drone*, bool>> rivals;
   for_each_drone_near(st, pa, range, [&](const Drone& o) {
-    if (o.view.id == d.view.id || !st.physics.drone_enabled(o.view.id) || o.layer != d.layer) return;
+    if (o.view.id == d.view.id || !st.physics.drone_enabled(o.view.id) || std::abs(o.view.altitude - d.view.altitude) >= sc.vertical_separation) return;
     const bool o_holds = o.view.phase != Phase::cruise || o.evading || o.speed_cap < 0.5 || o.view.velocity.norm() < 0.5;
     const bool may_stop = !o_holds && o.view.id > d.view.id;  // it gives way to d
     // Cheap filter: the closest approach at constant velocities, with room for braking.
@@ -285,7 +286,7 @@ bool layer_taken_here(const ScenarioDef& sc, const State& st, const Drone& d, st
       return;
     }
     // One hovering for a pad waits for d's takeoff to free it: it stays where it is.
-    if (!st.physics.drone_enabled(o.view.id) || o.layer != static_cast<int>(layer) || (o.holding_for_pad && o.view.velocity.norm() == 0)) return;
+    if (!st.physics.drone_enabled(o.view.id) || std::abs(o.view.altitude - z) >= sc.vertical_separation || (o.holding_for_pad && o.view.velocity.norm() == 0)) return;
     const Vec2 rel = o.view.position - d.view.position, v = o.view.velocity;
     const double vv = v.squaredNorm(), t = vv > 0 ? std::clamp(-rel.dot(v) / vv, 0.0, horizon) : 0.0;
     if ((rel + v * t).norm() < guard) taken = true;

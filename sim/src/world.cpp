@@ -90,6 +90,15 @@ void read_back(const ScenarioDef& sc, State& st) {
       d.view.position = np;
       d.view.velocity = {v.x, v.y};
       if (v.x != 0 || v.y != 0) d.view.heading_deg = planner::heading_deg({0, 0}, {v.x, v.y});
+      d.view.vertical_speed = 0;
+      if (d.view.phase == Phase::cruise && !d.waypoint_z.empty() && d.next_index < d.waypoints.size()) {
+        // On a plane leg the altitude follows the leg: z along the segment flown.
+        const Vec2 a = d.waypoints[d.next_index - 1], b = d.waypoints[d.next_index];
+        const double len2 = (b - a).squaredNorm(), t = len2 > 0 ? std::clamp((np - a).dot(b - a) / len2, 0.0, 1.0) : 1.0;
+        const double z = d.waypoint_z[d.next_index - 1] + t * (d.waypoint_z[d.next_index] - d.waypoint_z[d.next_index - 1]);
+        d.view.vertical_speed = (z - d.view.altitude) / st.dt;
+        d.view.altitude = z;
+      }
     } else {
       d.view.velocity = {0, 0};
     }

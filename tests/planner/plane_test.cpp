@@ -51,7 +51,7 @@ TEST(PlaneCut, MatchesHandComputedCellsOnATinyPrismWorld) {
   //   j = 0: y in [0, 0.71], z >= 1.50: under nothing taller.
   //   j = 1: y in [0.71, 1.41], z >= 2.21: below the prism's 2.5 over x in [1, 2].
   //   j = 2: y in [1.41, 2.12], z >= 2.91: above it (but within 0.5 m of its top).
-  //   j = 3: y in [2.12, 2.83], z in [3.62, 4.33].
+  //   j = 3: y in [2.12, 2.83], z in [3.62, 4.33], at its centre 3.97.
   //   j = 4: y in [2.83, 3.54]: partly off the map, so blocked.
   Grid map(3, 3, 1.0);
   map.set(1, 1, true, 2.5);
@@ -67,11 +67,11 @@ TEST(PlaneCut, MatchesHandComputedCellsOnATinyPrismWorld) {
   // Half a metre kept above tops: j = 2 over the prism is too low now.
   def.vertical_clearance_m = 0.5;
   EXPECT_EQ(blocked_cells(cut_plane(map, plane, def).grid), (Cells{{1, 1}, {1, 2}, {0, 4}, {1, 4}, {2, 4}}));
-  // A ceiling of 4 m: row 3 rises above it.
+  // A ceiling of 3.9 m: row 3's centre (3.97 m) is above it, row 2's (3.27 m) is not.
   def.vertical_clearance_m = 0;
-  def.ceiling_m = 4;
+  def.ceiling_m = 3.9;
   EXPECT_EQ(blocked_cells(cut_plane(map, plane, def).grid), (Cells{{1, 1}, {0, 3}, {1, 3}, {2, 3}, {0, 4}, {1, 4}, {2, 4}}));
-  // A floor of 2 m: row 0 runs down to 1.5 m, below it; row 1 stays above it (2.21 m and up).
+  // A floor of 2 m: row 0's centre (1.85 m) is below it, row 1's (2.56 m) is not.
   def.ceiling_m = 100;
   def.floor_m = 2;
   EXPECT_EQ(blocked_cells(cut_plane(map, plane, def).grid), (Cells{{0, 0}, {1, 0}, {2, 0}, {1, 1}, {0, 4}, {1, 4}, {2, 4}}));

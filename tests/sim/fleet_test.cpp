@@ -33,7 +33,7 @@ TEST(Fleet, OneCheckOfAnOrderWithItsReason) {
   EXPECT_FALSE(check_order(sc, st, order_to({50, 20})));
   EXPECT_EQ(*check_order(sc, st, order_to({250, 20})), "destination is outside the map");
   EXPECT_EQ(*check_order(sc, st, order_to({NAN, 20})), "destination is not a finite point");
-  EXPECT_EQ(*check_order(sc, st, order_to({100, 50})), "destination is inside an obstacle");
+  EXPECT_EQ(*check_order(sc, st, order_to({100, 50})), "destination is inside an obstacle (taller than any cruise altitude)");
   EXPECT_EQ(*check_order(sc, st, order_to({50, 20}, NAN)), "payload is not a finite number");
   EXPECT_EQ(*check_order(sc, st, order_to({50, 20}, -1)), "payload must be >= 0");
   EXPECT_NE(check_order(sc, st, order_to({50, 20}, 50))->find("exceeds the drones' maximum"), std::string::npos);
@@ -44,6 +44,27 @@ TEST(Fleet, OneCheckOfAnOrderWithItsReason) {
   ScenarioDef weak = sc;
   weak.drone.battery_wh = 2;
   EXPECT_EQ(*check_order(weak, st, order_to({50, 20})), "beyond every drone's range from its base");
+}
+
+TEST(Fleet, ADropPointOnARoofIsValidAtOrAboveTheRoof) {
+  // A 40 m building at x = 96..104, y = 40..60; layers at 30 and 60 m.
+  const ScenarioDef sc = test::scenario(
+      "world: {width: 200, height: 100, cell: 2}\nmap: {polygons: [{box: [96, 40, 104, 60], height: 40}]}\n"
+      "bases:\n  - {position: [10, 50], drones: 1}\nperception: {radius: 40, time: 1}\nlayers: [30, 60]\n");
+  State st(sc);
+  OrderDef o = order_to({100, 50});
+  EXPECT_EQ(*check_order(sc, st, o), "destination is inside an obstacle (its roof is at 40.000000 m: a drop point there needs an altitude at or above it)");
+  o.altitude = 39.9;
+  EXPECT_NE(check_order(sc, st, o)->find("inside an obstacle"), std::string::npos);
+  o.altitude = 40;
+  EXPECT_FALSE(check_order(sc, st, o)) << *check_order(sc, st, o);
+  o.altitude = 60;
+  EXPECT_EQ(*check_order(sc, st, o), "destination altitude 60.000000 m is not below the highest cruise altitude, 60.000000 m");
+  o.altitude = NAN;
+  EXPECT_EQ(*check_order(sc, st, o), "destination altitude must be a finite number >= 0");
+  o = order_to({50, 20});
+  o.altitude = 12;  // a balcony in the open: in the air, fine
+  EXPECT_FALSE(check_order(sc, st, o));
 }
 
 TEST(Fleet, NearestDroneWithTheBatteryTakesTheOrder) {

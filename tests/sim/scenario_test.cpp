@@ -49,7 +49,7 @@ TEST(Scenario, MinimalFileHasDefaults) {
 TEST(Scenario, ErrorsNameFileLineColumnAndField) {
   std::string base = kMinimal;
   EXPECT_EQ(error_of(base + "bogus: 1\n"), "t.yaml:12:1: bogus: unknown field (expected one of: name, seed, step_hz, end_time, world, map, bases, "
-                                            "drone, perception, layers, layer_choice, clearance, memory, traffic, vertical_separation, orders, order_stream, moving_obstacles, events, expect)");
+                                            "drone, perception, layers, layer_choice, planes, clearance, memory, traffic, vertical_separation, orders, order_stream, moving_obstacles, events, expect)");
   EXPECT_EQ(error_of(base + "drone: {cruise_speed: fast}\n"), "t.yaml:12:23: drone.cruise_speed: expected a number, got 'fast'");
   EXPECT_EQ(error_of(base + "layers: [60, 30]\n"), "t.yaml:12:14: layers[1]: altitudes must increase");
   EXPECT_NE(error_of(base + "events:\n  - {time: 5}\n").find("t.yaml:13:5: events[0]: needs exactly one of"), std::string::npos);
@@ -67,6 +67,34 @@ TEST(Scenario, RejectsInconsistentContent) {
   EXPECT_NE(error_of("bases: [\n").find("t.yaml:"), std::string::npos);
   EXPECT_NE(error_of(head + "bases:\n  - {position: [1, 1]}\norders:\n  - {id: a, to: [3, 3], release: 10, deadline: 5}\n").find("before the release"),
             std::string::npos);
+}
+
+TEST(Scenario, PointsAtAltitudeAndThePlanes) {
+  // A 40 m building at x = 2..6, y = 2..6; layers at 30 and 60 m.
+  const std::string head = "world: {width: 20, height: 10, cell: 1}\nmap:\n  polygons:\n    - {box: [2, 2, 6, 6], height: 40}\nlayers: [30, 60]\n";
+  const sim::ScenarioDef s = sim::parse_scenario(
+      head + "bases:\n  - {position: [4, 4, 40]}\norders:\n  - {id: a, to: [15, 5]}\n  - {id: b, to: [3, 3, 41.5]}\n"
+             "layer_choice: planes\nplanes: {max_angle_deg: 20, step_deg: 4}\n", "p.yaml", ".");
+  EXPECT_DOUBLE_EQ(s.bases[0].altitude, 40);
+  EXPECT_DOUBLE_EQ(s.orders[0].altitude, 0);
+  EXPECT_DOUBLE_EQ(s.orders[1].altitude, 41.5);
+  EXPECT_EQ(s.layer_choice, sim::LayerChoice::planes);
+  EXPECT_DOUBLE_EQ(s.planes.max_angle_deg, 20);
+  EXPECT_DOUBLE_EQ(s.planes.step_deg, 4);
+  EXPECT_DOUBLE_EQ(s.planes.floor, 30);  // the layers' span by default
+  EXPECT_DOUBLE_EQ(s.planes.ceiling, 60);
+  EXPECT_EQ(error_of(head + "bases:\n  - {position: [4, 4, 35]}\n"),
+            "t.yaml:7:16: bases[0].position: is inside an obstacle (its roof is at 40 m: give the altitude, [x, y, z] with z >= 40)");
+  EXPECT_EQ(error_of(head + "bases:\n  - {position: [4, 4]}\n"),
+            "t.yaml:7:16: bases[0].position: is inside an obstacle (its roof is at 40 m: give the altitude, [x, y, z] with z >= 40)");
+  EXPECT_EQ(error_of(head + "bases:\n  - {position: [1, 1]}\norders:\n  - {id: a, to: [3, 3, 20]}\n"),
+            "t.yaml:9:17: orders[0].to: is inside an obstacle (its roof is at 40 m: give the altitude, [x, y, z] with z >= 40)");
+  EXPECT_EQ(error_of(head + "bases:\n  - {position: [1, 1]}\norders:\n  - {id: a, to: [3, 3, 60]}\n"),
+            "t.yaml:9:17: orders[0].to: altitude 60 m is not below the highest cruise altitude, 60 m");
+  EXPECT_EQ(error_of(head + "bases:\n  - {position: [1, 1, -2]}\n"), "t.yaml:7:23: bases[0].position[2]: must be in [0, 10000], got -2");
+  EXPECT_EQ(error_of(head + "bases:\n  - {position: [1, 1, 2, 3]}\n"), "t.yaml:7:16: bases[0].position: expected a point [x, y] or [x, y, z] in metres");
+  EXPECT_EQ(error_of(head + "bases:\n  - {position: [1, 1]}\nlayer_choice: steepest\n"), "t.yaml:8:15: layer_choice: expected fewest_cells, shortest or planes");
+  EXPECT_EQ(error_of(head + "bases:\n  - {position: [1, 1]}\nplanes: {floor: 50, ceiling: 40}\n"), "t.yaml:8:30: planes.ceiling: is below the floor");
 }
 
 TEST(Scenario, MapFromPolygonsAndMovingAi) {

@@ -207,7 +207,7 @@ drone: {battery_wh: 60, max_payload: 2}
 orders:
   - {id: near, to: [300, 50]}
 )"));
-  EXPECT_EQ(w.submit(order("inside", {120, 120})).reason, "destination is inside an obstacle");
+  EXPECT_EQ(w.submit(order("inside", {120, 120})).reason, "destination is inside an obstacle (taller than any cruise altitude)");
   EXPECT_EQ(w.submit(order("outside", {-5, 10})).reason, "destination is outside the map");
   EXPECT_NE(w.submit(order("heavy", {300, 20}, 5.0)).reason.find("exceeds the drones' maximum"), std::string::npos);
   EXPECT_EQ(w.submit(order("far", {3990, 100})).reason, "beyond every drone's range from its base");
@@ -570,4 +570,87 @@ events:
   EXPECT_EQ(count(log, "\"order_held\""), 2u);
   EXPECT_EQ(count(log, "\"order_resumed\""), 2u);
   EXPECT_TRUE(log.find("\"type\":\"delivered\"") > log.find("\"obstacle_removed\""));
+}
+
+namespace {
+
+// A 40 m building with a pad on its roof at (200, 50, 40), 190 m from the base; a 20 m block on the way.
+const char* kRoofWorld = R"(
+world: {width: 300, height: 100, cell: 2}
+map:
+  polygons:
+    - {box: [190, 40, 210, 60], height: 40}
+    - {box: [100, 0, 110, 70], height: 20}
+bases:
+  - {position: [10, 50], drones: 1}
+drone: {cruise_speed: 12, acceleration: 3, climb_rate: 3, descent_rate: 2}
+perception: {radius: 80, time: 1}
+layers: [30, 60]
+clearance: 1
+orders:
+  - {id: roof, to: [200, 50, 40]}
+)";
+
+// What a run to a roof shows of the drone's altitude.
+struct RoofRun {
+  std::string log;
+  double deliver_z = -1;                  // altitude while delivering
+  double cruise_z_min = 1e9, cruise_z_max = -1e9;
+  double cruise_vz_min = 0, cruise_vz_max = 0;
+  double worst_gap = 1e9;                 // least altitude above the obstacle under the drone, in cruise
+  double final_z = -1;
+};
+
+RoofRun fly_to_the_roof(const std::string& extra) {
+  sim::World w(scenario(std::string(kRoofWorld) + extra));
+  RoofRun r;
+  const ap::Grid& map = w.map();
+  for (int i = 0; i < 400000 && !w.finished(); ++i) {
+    w.step();
+    for (const sim::Event& e : w.step_events()) r.log += sim::to_json_line(e) + "\n";
+    const sim::DroneView& d = w.drones()[0];
+    if (d.phase == sim::Phase::deliver) r.deliver_z = d.altitude;
+    if (d.phase == sim::Phase::cruise) {
+      r.cruise_z_min = std::min(r.cruise_z_min, d.altitude);
+      r.cruise_z_max = std::max(r.cruise_z_max, d.altitude);
+      r.cruise_vz_min = std::min(r.cruise_vz_min, d.vertical_speed);
+      r.cruise_vz_max = std::max(r.cruise_vz_max, d.vertical_speed);
+      const int cx = static_cast<int>(d.position.x() / map.cell_size()), cy = static_cast<int>(d.position.y() / map.cell_size());
+      r.worst_gap = std::min(r.worst_gap, d.altitude - (map.blocked(cx, cy) ? map.obstacle_height(cx, cy) : 0.0));
+    }
+  }
+  r.final_z = w.drones()[0].altitude;
+  EXPECT_TRUE(w.finished());
+  EXPECT_EQ(w.counters().collisions, 0);
+  EXPECT_EQ(w.counters().separation_losses, 0);
+  return r;
+}
+
+}  // namespace
+
+TEST(World, OnLayersADropPointOnARoofIsComeDownToFromALayerAboveIt) {
+  const RoofRun r = fly_to_the_roof("layer_choice: fewest_cells\n");
+  EXPECT_EQ(count(r.log, "\"type\":\"delivered\""), 1u) << r.log;
+  EXPECT_DOUBLE_EQ(r.deliver_z, 40);  // on the roof, not on the ground
+  EXPECT_EQ(count(r.log, "30.0 m -> 60.0 m"), 1u);  // the roof is above the 30 m layer
+  EXPECT_DOUBLE_EQ(r.final_z, 0);     // landed at its base
+  EXPECT_EQ(r.cruise_vz_min, 0);      // level legs
+  EXPECT_EQ(r.cruise_vz_max, 0);
+}
+
+TEST(World, OnPlanesTheAltitudeChangesAlongTheLegWithinTheClimbRate) {
+  const RoofRun r = fly_to_the_roof("layer_choice: planes\n");
+  EXPECT_EQ(count(r.log, "\"type\":\"delivered\""), 1u) << r.log;
+  EXPECT_DOUBLE_EQ(r.deliver_z, 40);
+  EXPECT_EQ(count(r.log, "altitude_changed"), 0u) << r.log;  // no change of layer at a stop: every leg on a plane
+  EXPECT_EQ(count(r.log, "no plane holds"), 0u) << r.log;
+  // Up from the 30 m floor to the roof's approach (40 m + radius + clearance + 1 m) along the legs.
+  EXPECT_NEAR(r.cruise_z_min, 30, 1e-6);
+  EXPECT_NEAR(r.cruise_z_max, 40 + 0.5 + 1 + 1, 1e-6);
+  EXPECT_GT(r.cruise_vz_max, 0.1);
+  EXPECT_LE(r.cruise_vz_max, 3 + 1e-6);   // the climb rate
+  EXPECT_GE(r.cruise_vz_min, -2 - 1e-6);  // the descent rate
+  EXPECT_LT(r.cruise_vz_min, -0.1);       // and down again on the way home
+  EXPECT_GE(r.worst_gap, 1.5 - 1e-6);     // never below an obstacle's top plus radius and clearance
+  EXPECT_DOUBLE_EQ(r.final_z, 0);
 }

@@ -83,6 +83,11 @@ struct PlaneCutDef {
   double disc_radius_m = std::numeric_limits<double>::infinity();
   Vec2 disc_centre{0, 0};
   std::vector<Prism> extra;            ///< obstacles beside the map's (movers)
+  /// Points (world) round which the airspace test is waived within
+  /// band_exempt_radius_m (plane metres): a drone at the floor or the ceiling
+  /// must be able to leave it, and to come to it. Obstacles still block there.
+  std::vector<Vec3> band_exempt;
+  double band_exempt_radius_m = 0;
 };
 
 /// A plane cut into a grid: cell (i, j) covers plane coordinates
@@ -101,8 +106,10 @@ struct PlaneCut {
 /// height h is the prism from 0 to h; outside the map is blocked) and `def.extra`.
 /// A cell of the plane's grid is blocked when the plane anywhere over it runs
 /// below an obstacle's top plus the vertical clearance (tested over the
-/// bounding box of the cell's footprint, so conservatively), when it leaves
-/// [floor, ceiling] there, or when its centre lies outside the disc. The grid
+/// bounding box of the cell's footprint, so conservatively), or when its
+/// centre lies outside [floor, ceiling] (the airspace is a band, not an
+/// obstacle: a drone at the floor may start on a tilted plane) or outside
+/// the disc. The grid
 /// covers the plane over def's area. Throws MapError for a cell size that is
 /// not positive, an empty area, or one of more than 2^26 cells.
 PlaneCut cut_plane(const Grid& map, const TiltedPlane& plane, const PlaneCutDef& def);
@@ -116,6 +123,10 @@ struct PlanesQuery {
   double clearance_m = 0;              ///< kept horizontally from obstacles, metres
   double max_climb_slope = std::numeric_limits<double>::infinity();    ///< dz / horizontal distance allowed rising (>= 0)
   double max_descent_slope = std::numeric_limits<double>::infinity();  ///< the same falling
+  /// An endpoint a plane's whole-cell inflation refuses moves to the free cell
+  /// centre next to it (free_centre_near): S stays the path's first point, a
+  /// moved D is its last (for a stop, not for a destination that must be met).
+  bool nudge_start = false, nudge_destination = false;
 };
 
 /// The best plane's path.
@@ -136,7 +147,9 @@ struct PlanesResult {
 /// path in 3D. A path is feasible when none of its legs rises or falls more
 /// steeply than the slopes allowed. On a plane tilted by t the horizontal
 /// clearance is planned as clearance / cos t in plane metres, which keeps it
-/// in the world. S and D closer than 1 mm horizontally give invalid_endpoint.
+/// in the world. The airspace test is waived round S and D (by the clearance
+/// and two cells): an endpoint may lie at the floor or the ceiling. S and D
+/// closer than 1 mm horizontally give invalid_endpoint.
 PlanesResult plan_on_planes(const Grid& map, const PlanesQuery& q, PlannerDef def = {});
 
 }  // namespace autodrone::planner

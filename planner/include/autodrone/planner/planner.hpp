@@ -16,6 +16,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -116,6 +117,15 @@ class Planner {
 /// Checks that the polyline `path` (metres) stays in the closed free cells of
 /// `grid` under the given squeeze rule; on failure `why` (if given) says where.
 bool path_is_free(const Grid& grid, std::span<const Vec2> path, bool allow_squeeze, std::string* why = nullptr);
+
+/// The centre of a free cell of pl's search grid next to q (metres; within
+/// two cells), reached from q without entering an obstacle, nearest first;
+/// none if there is none. The planner inflates whole cells, conservatively: a
+/// point a clearance away from every obstacle can still lie in an inflated
+/// cell (a stop on the edge of the inflated region, the same point rounded in
+/// another grid's frame), where a plan would refuse to start although the
+/// drone is clear. Callers move such an endpoint there.
+std::optional<Vec2> free_centre_near(const Planner& pl, const Vec2& q);
 
 /// Heading of the leg a -> b, degrees counter-clockwise from +x in [0, 360).
 double heading_deg(const Vec2& a, const Vec2& b);

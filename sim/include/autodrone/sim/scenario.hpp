@@ -41,6 +41,7 @@ struct BaseDef {
   Vec2 position;
   int drones = 1;
   int chargers = 1;  ///< drones that can charge at once (default: one per drone)
+  double altitude = 0;  ///< m, the pad's: 0 on the ground, at or above the roof on a building
 };
 
 struct OrderDef {
@@ -50,6 +51,7 @@ struct OrderDef {
   double release = 0.0;          ///< s
   std::optional<double> deadline;  ///< s, absolute sim time
   int priority = 0;
+  double altitude = 0;           ///< m, the drop point's: 0 on the ground, at or above the roof on a building
 };
 
 /// Orders drawn at random: a Poisson stream over a time span, destinations
@@ -98,6 +100,21 @@ struct ExpectDef {
   std::optional<double> max_memory_mb;        ///< peak resident memory of the run (a runner's figure)
 };
 
+/// How a drone picks its altitude at a stop (docs/simulation.md, Altitude).
+enum class LayerChoice {
+  fewest_cells,  ///< the paper's heuristic: the layer whose window has the fewest obstacle cells
+  shortest,      ///< plan every layer, take the shortest way (the climb counted)
+  planes,        ///< the paper's alternative: rotated planes through here and the next stop, the shortest in 3D
+};
+
+/// The rotated planes of layer_choice: planes.
+struct PlanesDef {
+  double max_angle_deg = 30;  ///< rotation about the line S-D, both ways
+  double step_deg = 5;        ///< between planes
+  double floor = -1;          ///< m, lowest altitude a plane may run at (< 0: the lowest layer)
+  double ceiling = -1;        ///< m, highest (< 0: the highest layer)
+};
+
 struct ScenarioDef {
   std::string name;
   std::filesystem::path source;  ///< the file it came from
@@ -112,7 +129,8 @@ struct ScenarioDef {
   double perception_time = 2;     ///< s spent climbing and capturing at each stop
   double perception_cell = 0;     ///< m; 0: the map's precision, refined up to 4x to fit the clearance
   std::vector<double> layers{30}; ///< cruise altitudes, m
-  bool layer_by_fewest_cells = true;  ///< paper heuristic; false: plan every layer, take the shortest
+  LayerChoice layer_choice = LayerChoice::fewest_cells;
+  PlanesDef planes;               ///< for layer_choice planes (floor and ceiling resolved at load)
   double clearance = 1.0;         ///< m kept from obstacles, beyond the drone's radius
   bool fleet_memory = false;      ///< drones share what they perceive (memory: fleet), else each keeps its own
   double memory_forget_after = 600;  ///< s: a blockage not seen for this long is tried again when no way through the memory exists

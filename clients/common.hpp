@@ -197,4 +197,21 @@ inline bool parse_point(const std::string& s, double& x, double& y) {
   }
 }
 
+/// "X,Y" or "X,Y,Z" (z = 0 when left out).
+inline bool parse_point_at_altitude(const std::string& s, double& x, double& y, double& z) {
+  z = 0;
+  const auto last = s.rfind(',');
+  if (last != std::string::npos && s.find(',') != last) {
+    try {
+      std::size_t c = 0;
+      z = std::stod(s.substr(last + 1), &c);
+      if (c != s.size() - last - 1) return false;
+    } catch (const std::exception&) {
+      return false;
+    }
+    return parse_point(s.substr(0, last), x, y);
+  }
+  return parse_point(s, x, y);
+}
+
 }  // namespace autodrone::clients

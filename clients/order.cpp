@@ -1,4 +1,4 @@
-// autodrone-order --to X,Y: submits a delivery order and prints the server's
+// autodrone-order --to X,Y[,Z]: submits a delivery order and prints the server's
 // reply. Exit 0 if accepted, 1 if rejected or no answer, 2 on a usage error.
 #include "common.hpp"
 
@@ -8,7 +8,7 @@ int main(int argc, char** argv) {
   std::string to, id;
   double payload = 0.5, deadline = -1, timeout = 10;
   int priority = 0, domain = 0;
-  app.add_option("--to", to, "destination X,Y in metres (world frame, origin at the map's lower-left corner)")->required();
+  app.add_option("--to", to, "destination X,Y or X,Y,Z in metres (world frame, origin at the map's lower-left corner; Z: the drop point's altitude, on a roof at or above it)")->required();
   app.add_option("--payload", payload, "payload, kg");
   app.add_option("--id", id, "order id (default: the server names it client/request)");
   app.add_option("--deadline", deadline, "deadline, absolute sim time in s");
@@ -17,8 +17,9 @@ int main(int argc, char** argv) {
   app.add_option("--timeout", timeout, "seconds to wait for the server")->check(CLI::PositiveNumber);
   if (const int rc = parse_command_line(app, argc, argv); rc >= 0) return rc;
   double x = 0, y = 0;
-  if (!parse_point(to, x, y)) {
-    std::fprintf(stderr, "autodrone-order: --to: expected X,Y, got '%s'\n", to.c_str());
+  double z = 0;
+  if (!parse_point_at_altitude(to, x, y, z)) {
+    std::fprintf(stderr, "autodrone-order: --to: expected X,Y or X,Y,Z, got '%s'\n", to.c_str());
     return kUsage;
   }
   try {
@@ -31,6 +32,7 @@ int main(int argc, char** argv) {
           r.payload_kg = payload;
           r.deadline_s = deadline;
           r.priority = priority;
+          r.z = z;
         },
         std::chrono::milliseconds(static_cast<long>(timeout * 1000)));
   } catch (const std::exception& e) {

@@ -98,7 +98,7 @@ void DdsBridge::publish_world_if_changed() {
       else runs.push_back({static_cast<uint32_t>(i), 1, h});
     }
   std::vector<autodrone_msg_Base> bases;
-  for (const sim::BaseDef& b : sc.bases) bases.push_back({c_str(b.name), {b.position.x(), b.position.y()}, b.drones, b.chargers});
+  for (const sim::BaseDef& b : sc.bases) bases.push_back({c_str(b.name), {b.position.x(), b.position.y()}, b.drones, b.chargers, b.altitude});
   std::vector<double> layers = sc.layers;
   const auto rects = world_.static_obstacles();
   std::vector<std::vector<autodrone_msg_Point2>> points(rects.size());
@@ -305,6 +305,7 @@ std::size_t DdsBridge::flush_events() {
     s.order = c_str(e.order);
     s.detail = c_str(e.detail);
     s.where = {e.where.x(), e.where.y()};
+    s.z = e.altitude;
     if (!event_writer_.write(s)) break;  // a reader's history is full: retry after the next step
     ++event_seq_;
     event_queue_.pop_front();
@@ -322,6 +323,7 @@ std::vector<Request> DdsBridge::take_requests() {
     r.is_order = true;
     r.order.id = s.order_id && *s.order_id ? std::string(s.order_id) : r.client_id + "/" + std::to_string(s.request_id);
     r.order.destination = Vec2(s.x, s.y);
+    r.order.altitude = s.z;  // checked by the world (finite, >= 0, at or above the roof there)
     r.order.payload = s.payload_kg;
     r.order.priority = s.priority;
     // A negative deadline_s means none; anything else (NaN and infinities included) is a deadline for the world to judge.

@@ -21,11 +21,16 @@ concept Sequence = requires(S s) {
   s._release;
 };
 
+// A field added after recordings began: a recording made before it has none,
+// and reads it as 0 (the samples are zero-initialised).
+struct Added {};
+constexpr Added kAdded;
+
 // Field lists. Each calls v(name, field) in IDL order.
 #define FIELDS(T) template <class V> void fields(V& v, T& s)
 FIELDS(autodrone_msg_Point2) { v("x", s.x); v("y", s.y); }
 FIELDS(autodrone_msg_CellRun) { v("start", s.start); v("length", s.length); v("height_m", s.height_m); }
-FIELDS(autodrone_msg_Base) { v("name", s.name); v("position", s.position); v("drones", s.drones); v("chargers", s.chargers); }
+FIELDS(autodrone_msg_Base) { v("name", s.name); v("position", s.position); v("drones", s.drones); v("chargers", s.chargers); v("z", s.z, kAdded); }
 FIELDS(autodrone_msg_ObstaclePolygon) { v("points", s.points); v("height_m", s.height_m); }
 FIELDS(autodrone_msg_World) {
   v("scenario", s.scenario); v("version", s.version); v("width_m", s.width_m); v("height_m", s.height_m);
@@ -48,7 +53,7 @@ FIELDS(autodrone_msg_Plan) {
 }
 FIELDS(autodrone_msg_Event) {
   v("seq", s.seq); v("time", s.time); v("type", s.type); v("drone", s.drone); v("order", s.order); v("detail", s.detail);
-  v("where", s.where);
+  v("where", s.where); v("z", s.z, kAdded);
 }
 FIELDS(autodrone_msg_Status) {
   v("sim_time", s.sim_time); v("steps", s.steps); v("step_hz", s.step_hz); v("real_time_factor", s.real_time_factor);
@@ -60,7 +65,7 @@ FIELDS(autodrone_msg_Status) {
 }
 FIELDS(autodrone_msg_OrderRequest) {
   v("client_id", s.client_id); v("request_id", s.request_id); v("order_id", s.order_id); v("x", s.x); v("y", s.y);
-  v("payload_kg", s.payload_kg); v("deadline_s", s.deadline_s); v("priority", s.priority);
+  v("payload_kg", s.payload_kg); v("deadline_s", s.deadline_s); v("priority", s.priority); v("z", s.z, kAdded);
 }
 FIELDS(autodrone_msg_CommandRequest) {
   v("client_id", s.client_id); v("request_id", s.request_id); v("command", s.command); v("steps", s.steps);
@@ -94,6 +99,8 @@ struct Printer {
   json out = json::object();
   template <class F>
   void operator()(const char* name, F& f) { out[name] = value(f); }
+  template <class F>
+  void operator()(const char* name, F& f, Added) { out[name] = value(f); }
 
   template <class F>
   static json value(F& f) {
@@ -128,6 +135,10 @@ struct Parser {
     auto it = in.find(name);
     if (it == in.end()) throw std::runtime_error(where + ": missing");
     parse(*it, f, where);
+  }
+  template <class F>
+  void operator()(const char* name, F& f, Added) {
+    if (in.contains(name)) (*this)(name, f);
   }
 
   template <class F>

@@ -37,6 +37,15 @@ void generate_orders(const ScenarioDef& sc, State& st) {
   }
 }
 
+namespace {
+// Metres as a person writes them: 40, 41.5.
+std::string metres(double m) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g m", m);
+  return buf;
+}
+}  // namespace
+
 std::optional<std::string> check_order(const ScenarioDef& sc, State& st, const OrderDef& o, bool* unreachable) {
   if (unreachable) *unreachable = false;
   const planner::Grid& truth = st.truth;
@@ -46,10 +55,10 @@ std::optional<std::string> check_order(const ScenarioDef& sc, State& st, const O
   if (!std::isfinite(o.altitude) || o.altitude < 0) return "destination altitude must be a finite number >= 0";
   const double highest = sc.layer_choice == LayerChoice::planes ? std::max(sc.planes.ceiling, sc.layers.back()) : sc.layers.back();
   if (o.altitude >= highest)
-    return "destination altitude " + std::to_string(o.altitude) + " m is not below the highest cruise altitude, " + std::to_string(highest) + " m";
+    return "destination altitude " + metres(o.altitude) + " is not below the highest cruise altitude, " + metres(highest);
   if (const double roof = roof_at(st, o.destination); roof > o.altitude) {
     if (roof >= highest) return "destination is inside an obstacle (taller than any cruise altitude)";
-    return "destination is inside an obstacle (its roof is at " + std::to_string(roof) + " m: a drop point there needs an altitude at or above it)";
+    return "destination is inside an obstacle (its roof is at " + metres(roof) + ": a drop point there needs an altitude at or above it)";
   }
   if (!std::isfinite(o.payload)) return "payload is not a finite number";
   if (!(o.payload >= 0)) return "payload must be >= 0";

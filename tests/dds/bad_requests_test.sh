@@ -19,6 +19,9 @@ rejects() {
 }
 rejects "inside an obstacle"        order --to 50,50
 rejects "outside the map"           order --to 150,20
+rejects "its roof is at 20"         order --to 21,45
+rejects "inside an obstacle"        order --to 21,45,19
+rejects "not below the highest"     order --to 30,30,30
 rejects "outside the map"           order --to -1,20
 rejects "unreachable"               order --to 90,90
 rejects "not a finite point"        order --to nan,20

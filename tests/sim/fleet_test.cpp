@@ -53,13 +53,13 @@ TEST(Fleet, ADropPointOnARoofIsValidAtOrAboveTheRoof) {
       "bases:\n  - {position: [10, 50], drones: 1}\nperception: {radius: 40, time: 1}\nlayers: [30, 60]\n");
   State st(sc);
   OrderDef o = order_to({100, 50});
-  EXPECT_EQ(*check_order(sc, st, o), "destination is inside an obstacle (its roof is at 40.000000 m: a drop point there needs an altitude at or above it)");
+  EXPECT_EQ(*check_order(sc, st, o), "destination is inside an obstacle (its roof is at 40 m: a drop point there needs an altitude at or above it)");
   o.altitude = 39.9;
   EXPECT_NE(check_order(sc, st, o)->find("inside an obstacle"), std::string::npos);
   o.altitude = 40;
   EXPECT_FALSE(check_order(sc, st, o)) << *check_order(sc, st, o);
   o.altitude = 60;
-  EXPECT_EQ(*check_order(sc, st, o), "destination altitude 60.000000 m is not below the highest cruise altitude, 60.000000 m");
+  EXPECT_EQ(*check_order(sc, st, o), "destination altitude 60 m is not below the highest cruise altitude, 60 m");
   o.altitude = NAN;
   EXPECT_EQ(*check_order(sc, st, o), "destination altitude must be a finite number >= 0");
   o = order_to({50, 20});

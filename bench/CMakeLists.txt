@@ -12,3 +12,7 @@ add_dependencies(autodrone-bench-dds autodrone-server autodrone-bench-sim)
 # Memory per drone: links only the sim.
 add_executable(autodrone-bench-memory memory_bench.cpp)
 target_link_libraries(autodrone-bench-memory PRIVATE autodrone::sim CLI11::CLI11 autodrone_warnings)
+# The paper's 3D methods side by side: links only the sim.
+add_executable(autodrone-bench-altitude altitude_bench.cpp)
+target_link_libraries(autodrone-bench-altitude PRIVATE autodrone::sim CLI11::CLI11 autodrone_warnings)
+target_compile_definitions(autodrone-bench-altitude PRIVATE AUTODRONE_SCENARIOS_DIR="${PROJECT_SOURCE_DIR}/scenarios")

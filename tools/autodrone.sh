@@ -65,6 +65,7 @@ case "$cmd" in
     build/bin/autodrone-bench-planner --out build/bench
     build/bin/autodrone-bench-sim --out build/bench
     build/bin/autodrone-bench-memory --out build/bench
+    build/bin/autodrone-bench-altitude --csv build/bench/altitude.csv
     build/bin/autodrone-bench-dds --out build/bench
     ;;
   *)

@@ -146,6 +146,8 @@ void DdsBridge::publish_plan(int drone, const sim::DronePlan& p) {
   s.sim_time = world_.time();
   borrow(s.leg, leg);
   borrow(s.stops, stops);
+  std::vector<double> leg_z(p.leg_z);
+  borrow(s.leg_z, leg_z);
   s.goal = {p.goal.x(), p.goal.y()};
   s.to_goal = p.to_goal;
   s.planner_us = p.planner_us;

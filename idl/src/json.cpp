@@ -49,7 +49,7 @@ FIELDS(autodrone_msg_ObstacleState) {
 }
 FIELDS(autodrone_msg_Plan) {
   v("drone", s.drone); v("sim_time", s.sim_time); v("leg", s.leg); v("stops", s.stops); v("goal", s.goal);
-  v("to_goal", s.to_goal); v("planner_us", s.planner_us);
+  v("to_goal", s.to_goal); v("planner_us", s.planner_us); v("leg_z", s.leg_z, kAdded);
 }
 FIELDS(autodrone_msg_Event) {
   v("seq", s.seq); v("time", s.time); v("type", s.type); v("drone", s.drone); v("order", s.order); v("detail", s.detail);

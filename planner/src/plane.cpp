@@ -88,15 +88,40 @@ PlaneCut cut_plane(const Grid& map, const TiltedPlane& plane, const PlaneCutDef&
       for (int y = first(bmin.y()); !blocked && y <= last(bmax.y()); ++y)
         for (int x = first(bmin.x()); x <= last(bmax.x()); ++x)
           if (map.obstacle_height(x, y) > zmin - vc) { blocked = true; break; }
-      for (const Prism& e : def.extra) {
-        if (blocked) break;
-        if (e.points.empty() || !(e.height_m > zmin - vc)) continue;
-        Vec2 emin = e.points.front(), emax = e.points.front();
-        for (const Vec2& pt : e.points) { emin = emin.cwiseMin(pt); emax = emax.cwiseMax(pt); }
-        blocked = emin.x() < bmax.x() && bmin.x() < emax.x() && emin.y() < bmax.y() && bmin.y() < emax.y();
-      }
       if (blocked) out.grid.set(i, j, true);
     }
+  }
+  // The extra prisms: each over the cells its footprint's box can reach (found
+  // through the plane's coordinates of its corners), so that many small ones
+  // (drones along their legs) cost what they cover.
+  for (const Prism& e : def.extra) {
+    if (e.points.empty()) continue;
+    Vec2 emin = e.points.front(), emax = e.points.front();
+    for (const Vec2& pt : e.points) { emin = emin.cwiseMin(pt); emax = emax.cwiseMax(pt); }
+    Vec2 gmin = Vec2::Constant(std::numeric_limits<double>::infinity()), gmax = -gmin;
+    for (const Vec2& corner : {emin, Vec2(emax.x(), emin.y()), emax, Vec2(emin.x(), emax.y())}) {
+      const Vec2 g = out.to_grid(Vec3(corner.x(), corner.y(), plane.z_at(corner)));
+      gmin = gmin.cwiseMin(g);
+      gmax = gmax.cwiseMax(g);
+    }
+    const int i0 = std::max(0, static_cast<int>(std::floor(gmin.x() / p)) - 1), i1 = std::min(out.grid.width() - 1, static_cast<int>(std::floor(gmax.x() / p)) + 1);
+    const int j0 = std::max(0, static_cast<int>(std::floor(gmin.y() / p)) - 1), j1 = std::min(out.grid.height() - 1, static_cast<int>(std::floor(gmax.y() / p)) + 1);
+    for (int j = j0; j <= j1; ++j)
+      for (int i = i0; i <= i1; ++i) {
+        if (out.grid.blocked(i, j)) continue;
+        double zmin = std::numeric_limits<double>::infinity(), zmax = -zmin;
+        Vec2 bmin = Vec2::Constant(std::numeric_limits<double>::infinity()), bmax = -bmin;
+        for (int k = 0; k < 4; ++k) {
+          const Vec3 q = out.to_world(Vec2((i + (k & 1)) * p, (j + (k >> 1)) * p));
+          zmin = std::min(zmin, q.z());
+          zmax = std::max(zmax, q.z());
+          bmin = bmin.cwiseMin(q.head<2>());
+          bmax = bmax.cwiseMax(q.head<2>());
+        }
+        // The plane over the cell meets the prism's span (grown by the clearance) over its footprint.
+        const bool meets = zmin < e.top_m + vc && zmax > e.bottom_m - vc;
+        if (meets && emin.x() < bmax.x() && bmin.x() < emax.x() && emin.y() < bmax.y() && bmin.y() < emax.y()) out.grid.set(i, j, true);
+      }
   }
   return out;
 }

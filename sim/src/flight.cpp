@@ -147,16 +147,17 @@ void arrive(const ScenarioDef& sc, State& st, Drone& d) {
   // under its layer and cannot step aside: it waits, hovering, until no
   // moving obstacle will come to its column in that time.
   const double a = sc.drone.acceleration;
+  const double pad = pad_altitude(sc, st, d);
   if (sc.avoidance) {
     // Another drone on a layer it would pass, beside the column, or in it: hover until it has gone.
     for (std::size_t k = 0; k < sc.layers.size(); ++k)
-      if (sc.layers[k] < d.view.altitude && layer_taken_here(sc, st, d, k)) {
+      if (sc.layers[k] < d.view.altitude && sc.layers[k] > pad && layer_taken_here(sc, st, d, k)) {
         emit(st, EventType::replanned, d.view.id, d.view.order, "waiting for a drone to clear the way down", d.view.position);
         start_phase(st, d, Phase::perceive, sc.perception_time);
         return;
       }
   }
-  const double pad = pad_altitude(sc, st, d), drop = std::max(0.0, d.view.altitude - pad);
+  const double drop = std::max(0.0, d.view.altitude - pad);
   const double down = vertical_seconds(drop, sc.drone.descent_rate, a);
   const double vertical = d.outbound ? down + kDeliverSeconds + vertical_seconds(drop, sc.drone.climb_rate, a) : down;
   if (sc.avoidance && !column_clear(sc, st, d, vertical)) {

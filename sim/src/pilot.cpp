@@ -355,6 +355,30 @@ LegPlan plane_leg(const ScenarioDef& sc, State& st, Drone& d) {
       q.cut.extra.push_back({{{at.x() - hx, at.y() - hy}, {at.x() + hx, at.y() - hy}, {at.x() + hx, at.y() + hy}, {at.x() - hx, at.y() + hy}}, m.def.height});
     }
   }
+  // Other drones where their shared legs take them, stamped every 0.5 s as
+  // perception stamps them, between their lowest and highest altitudes on
+  // the way (plus the vertical separation). Not round the drone itself: it
+  // can always start; what happens there is for the hover and in-flight checks.
+  if (sc.avoidance) {
+    const double keep_free = 2 * keep + 2 * q.cut.cell_m;
+    for_each_drone_near(st, c, R + sc.drone.cruise_speed * horizon, [&](const Drone& o) {
+      if (o.view.id == d.view.id || !active(o.view.phase) || o.view.altitude <= 0) return;
+      double lo = o.view.altitude, hi = o.view.altitude;
+      if (vertical(o.view.phase)) lo = std::min(lo, o.z_target), hi = std::max(hi, o.z_target);
+      if (o.view.phase == Phase::cruise)
+        for (std::size_t k = o.next_index; k < o.waypoint_z.size(); ++k) lo = std::min(lo, o.waypoint_z[k]), hi = std::max(hi, o.waypoint_z[k]);
+      const double v = o.view.velocity.norm(), step = 0.5, pad = 0.5 * step * std::max(v, sc.drone.cruise_speed);
+      for (double t = 0;; t += step) {
+        const double tt = std::min(t, horizon);
+        const Vec2 at = drone_position_after(sc, o, tt);
+        const double half = sc.drone.radius + 1.0 + q.cut.cell_m / 2 + pad + std::min(5.0, 0.05 * v * tt);
+        if ((at - c).norm() > keep_free + half)
+          q.cut.extra.push_back({{{at.x() - half, at.y() - half}, {at.x() + half, at.y() - half}, {at.x() + half, at.y() + half}, {at.x() - half, at.y() + half}},
+                                 hi + sc.vertical_separation, lo - sc.vertical_separation});
+        if (tt >= horizon || o.view.phase != Phase::cruise) break;
+      }
+    });
+  }
   const auto t0 = std::chrono::steady_clock::now();
   planner::PlanesResult r = planner::plan_on_planes(st.truth, q, window_planner_def(sc));
   if (!r.found() && !ex.to_goal && std::abs(q.to.z() - sc.layers[layer]) > 1e-9) {
@@ -461,6 +485,14 @@ void perceive_and_plan(const ScenarioDef& sc, State& st, Drone& d) {
       const double len = r.length + altitude_change_m(sc, mass(sc, d), sc.layers[k] - d.view.altitude);
       if (len < best) { best = len; layer = static_cast<int>(k); }
     }
+  }
+  if (sc.layers[static_cast<std::size_t>(layer)] != d.view.altitude && !layer_open(sc, st, d, static_cast<std::size_t>(layer))) {
+    // Off the layers (a plane leg ended here) and no layer open: a change of
+    // altitude now would meet a mover or a drone in the column. Hover and look again.
+    ++d.waits;
+    emit(st, EventType::replanned, d.view.id, d.view.order, "waiting for the column to clear before changing to a layer", d.view.position);
+    start_phase(st, d, Phase::perceive, wait_seconds(sc, d));
+    return;
   }
   // What the plans so far say: the leg, whether only movers are in its way
   // (kept from the last plan that found a route), and the last failure's reason.

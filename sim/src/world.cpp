@@ -198,7 +198,8 @@ DronePlan World::plan(int drone) const {
   p.planner_us = d.plan_us;
   p.version = d.plan_version;
   if (d.view.phase == Phase::cruise || d.view.phase == Phase::change_layer) p.leg.assign(d.waypoints.begin(), d.waypoints.end());
-  p.altitude = impl_->sc.layers[static_cast<std::size_t>(d.layer)];
+  p.altitude = d.waypoint_z.empty() ? impl_->sc.layers[static_cast<std::size_t>(d.layer)] : d.view.altitude;
+  if (!p.leg.empty()) p.leg_z = d.waypoint_z;
   p.stops = d.stops;
   p.goal = d.goal;
   p.to_goal = d.final_leg;

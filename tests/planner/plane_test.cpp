@@ -79,6 +79,12 @@ TEST(PlaneCut, MatchesHandComputedCellsOnATinyPrismWorld) {
   def.floor_m = 0;
   def.extra.push_back({{{0, 1.5}, {0.5, 1.5}, {0.5, 2}, {0, 2}}, 3.0});
   EXPECT_EQ(blocked_cells(cut_plane(map, plane, def).grid), (Cells{{1, 1}, {0, 2}, {0, 4}, {1, 4}, {2, 4}}));
+  // A prism in the air (a drone), from 3.0 m to 3.5 m over x in [1.2, 1.8], y in [1.6, 2.0].
+  def.extra = {{{{1.2, 1.6}, {1.8, 1.6}, {1.8, 2.0}, {1.2, 2.0}}, 3.5, 3.0}};
+  // Over y in [1.6, 2.0] the plane is at 3.1..3.5 m: cell (1, 2) (y in [1.41, 2.12]) meets the span.
+  EXPECT_EQ(blocked_cells(cut_plane(map, plane, def).grid), (Cells{{1, 1}, {1, 2}, {0, 4}, {1, 4}, {2, 4}}));
+  def.extra = {{{{1.2, 1.6}, {1.8, 1.6}, {1.8, 2.0}, {1.2, 2.0}}, 2.5, 2.0}};  // below the plane there: no cell
+  EXPECT_EQ(blocked_cells(cut_plane(map, plane, def).grid), (Cells{{1, 1}, {0, 4}, {1, 4}, {2, 4}}));
 }
 
 TEST(PlaneCut, AHorizontalPlaneIsTheLayerCellForCell) {

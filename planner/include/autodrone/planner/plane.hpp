@@ -66,10 +66,15 @@ class TiltedPlane {
   double angle_deg_ = 0;
 };
 
-/// An obstacle that is not on the map: a footprint from the ground to
-/// height_m, such as a moving obstacle where it will be. The cut blocks its
-/// bounding box (conservative; movers are boxes).
-using Prism = Polygon;
+/// An obstacle that is not on the map: a footprint from bottom_m up to top_m,
+/// such as a moving obstacle where it will be (from the ground) or another
+/// drone (round its altitude). The cut blocks its bounding box (conservative;
+/// movers are boxes).
+struct Prism {
+  std::vector<Vec2> points;  ///< footprint, metres (at least one point)
+  double top_m = 1e9;        ///< metres
+  double bottom_m = 0;       ///< metres
+};
 
 /// How a plane is cut into a grid.
 struct PlaneCutDef {

@@ -67,7 +67,8 @@ struct DroneView {
 /// A drone's current journey: the leg it flies, the stops so far, the goal.
 struct DronePlan {
   std::vector<Vec2> leg;    ///< waypoints of the current leg (empty unless cruising, or changing layer for it)
-  double altitude = 0;      ///< the leg's cruise altitude, m
+  double altitude = 0;      ///< the leg's cruise altitude, m (on a plane leg, the drone's altitude now)
+  std::vector<double> leg_z;  ///< on a plane leg (layer_choice planes), each waypoint's altitude, m; empty for a level leg
   std::vector<Vec2> stops;  ///< intermediate stops reached on this journey
   Vec2 goal{0, 0};          ///< destination, or home on the way back
   bool to_goal = false;     ///< the leg ends at the goal

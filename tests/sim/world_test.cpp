@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <string>
 
 namespace sim = autodrone::sim;
@@ -599,6 +601,8 @@ struct RoofRun {
   double cruise_vz_min = 0, cruise_vz_max = 0;
   double worst_gap = 1e9;                 // least altitude above the obstacle under the drone, in cruise
   double final_z = -1;
+  bool plan_z_matches = true;             // in cruise, the published plan's leg_z is the leg's (empty on layers)
+  int plane_legs_seen = 0;
 };
 
 RoofRun fly_to_the_roof(const std::string& extra) {
@@ -617,6 +621,11 @@ RoofRun fly_to_the_roof(const std::string& extra) {
       r.cruise_vz_max = std::max(r.cruise_vz_max, d.vertical_speed);
       const int cx = static_cast<int>(d.position.x() / map.cell_size()), cy = static_cast<int>(d.position.y() / map.cell_size());
       r.worst_gap = std::min(r.worst_gap, d.altitude - (map.blocked(cx, cy) ? map.obstacle_height(cx, cy) : 0.0));
+      const sim::DronePlan p = w.plan(0);
+      if (!p.leg_z.empty()) {
+        ++r.plane_legs_seen;
+        if (p.leg_z.size() != p.leg.size() || std::abs(p.altitude - d.altitude) > 1e-9) r.plan_z_matches = false;
+      }
     }
   }
   r.final_z = w.drones()[0].altitude;
@@ -636,6 +645,7 @@ TEST(World, OnLayersADropPointOnARoofIsComeDownToFromALayerAboveIt) {
   EXPECT_DOUBLE_EQ(r.final_z, 0);     // landed at its base
   EXPECT_EQ(r.cruise_vz_min, 0);      // level legs
   EXPECT_EQ(r.cruise_vz_max, 0);
+  EXPECT_EQ(r.plane_legs_seen, 0);
 }
 
 TEST(World, OnPlanesTheAltitudeChangesAlongTheLegWithinTheClimbRate) {
@@ -653,4 +663,6 @@ TEST(World, OnPlanesTheAltitudeChangesAlongTheLegWithinTheClimbRate) {
   EXPECT_LT(r.cruise_vz_min, -0.1);       // and down again on the way home
   EXPECT_GE(r.worst_gap, 1.5 - 1e-6);     // never below an obstacle's top plus radius and clearance
   EXPECT_DOUBLE_EQ(r.final_z, 0);
+  EXPECT_GT(r.plane_legs_seen, 0);        // the plan says where the leg climbs
+  EXPECT_TRUE(r.plan_z_matches);
 }

@@ -74,7 +74,7 @@ bool layer_open(const ScenarioDef& sc, const State& st, const Drone& d, std::siz
   const double lo = std::min(sc.layers[layer], d.view.altitude), hi = std::max(sc.layers[layer], d.view.altitude);
   // Every layer it passes on the way, the new one included, must be free here.
   for (std::size_t k = 0; k < sc.layers.size(); ++k)
-    if (sc.layers[k] >= lo && sc.layers[k] <= hi && static_cast<int>(k) != d.layer && layer_taken_here(sc, st, d, k)) return false;
+    if (sc.layers[k] >= lo && sc.layers[k] <= hi && sc.layers[k] != d.view.altitude && layer_taken_here(sc, st, d, k)) return false;
   return column_clear(sc, st, d, change_s, lo);
 }
 

@@ -7,6 +7,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 namespace autodrone::sim {
 namespace {
 
@@ -155,6 +157,84 @@ TEST(Pilot, GoesHomeByTheWayItCame) {
   ASSERT_TRUE(last.status.succeeded());
   EXPECT_TRUE(last.status.has(LegStatus::to_goal));
   EXPECT_NEAR((last.waypoints.back() - Vec2(10, 50)).norm(), 0, 1e-6);
+}
+
+// layer_choice planes in the open world: a drone at 30 m bound for a drop
+// point in the air at 50 m (a balcony) 160 m east.
+struct PlaneLeg {
+  explicit PlaneLeg(int drones = 1) : sc(test::scenario(test::open_world(drones, "layer_choice: planes\n"))), st(sc), d(test::put(sc, st, 0, {20, 50}, Phase::perceive)) {
+    OrderDef o;
+    o.id = "balcony";
+    o.destination = {180, 50};
+    o.altitude = 50;
+    st.orders.emplace_back(o);
+    d.order = 0;
+    d.outbound = true;
+    d.goal = o.destination;
+  }
+  const ScenarioDef sc;
+  State st;
+  Drone& d;
+};
+
+TEST(Pilot, APlaneLegRisesInProportionToTheWayCovered) {
+  PlaneLeg w;
+  const LegPlan leg = plane_leg(w.sc, w.st, w.d);
+  ASSERT_TRUE(leg.status.succeeded()) << leg.status.reason();
+  EXPECT_FALSE(leg.status.has(LegStatus::to_goal));
+  ASSERT_EQ(leg.waypoints.size(), 2u);  // the open world: straight
+  ASSERT_EQ(leg.z.size(), 2u);
+  EXPECT_DOUBLE_EQ(leg.z.front(), 30);
+  // Its share of the way to the approach altitude (50 m + radius 0.5 + clearance 1 + 1 m).
+  const double covered = (leg.waypoints.back() - leg.waypoints.front()).norm();
+  EXPECT_NEAR(leg.z.back(), 30 + (52.5 - 30) * covered / 160, 1e-6);
+  EXPECT_NEAR(leg.route_m, 160, 1e-6);
+}
+
+TEST(Pilot, APlaneLegKeepsClearOfAnotherDronesLeg) {
+  PlaneLeg w(2);
+  // Another drone hovering on the way, at the plane's altitude there.
+  Drone& o = test::put(w.sc, w.st, 1, {40, 50}, Phase::perceive);
+  o.view.altitude = 31;
+  const LegPlan leg = plane_leg(w.sc, w.st, w.d);
+  ASSERT_TRUE(leg.status.succeeded()) << leg.status.reason();
+  EXPECT_GT(leg.waypoints.size(), 2u);  // round it
+  double closest = 1e9;
+  for (std::size_t k = 0; k + 1 < leg.waypoints.size(); ++k) {
+    const Vec2 a = leg.waypoints[k], b = leg.waypoints[k + 1], u = b - a;
+    const double t = std::clamp((o.view.position - a).dot(u) / u.squaredNorm(), 0.0, 1.0);
+    closest = std::min(closest, (a + t * u - o.view.position).norm());
+  }
+  EXPECT_GT(closest, 2 * (w.sc.drone.radius + w.sc.clearance));
+  // Far above the plane, it is no obstacle: straight again.
+  o.view.altitude = 59;
+  EXPECT_EQ(plane_leg(w.sc, w.st, w.d).waypoints.size(), 2u);
+}
+
+TEST(Pilot, OffTheLayersItWaitsForTheColumnBeforeChangingToALayer) {
+  // A drone at 45 m (a plane leg ended there) right over its goal: no plane
+  // holds a leg, so it changes to a layer. Drones hover beside it at 30 m and
+  // at 60 m: neither layer is open, so it hovers and looks again.
+  const ScenarioDef sc = test::scenario(test::open_world(3, "layer_choice: planes\n"));
+  State st(sc);
+  Drone& d = test::put(sc, st, 0, {20, 50}, Phase::perceive);
+  d.view.altitude = 45;
+  d.outbound = false;
+  d.goal = {20, 50};
+  test::put(sc, st, 1, {22, 50}, Phase::perceive, 0);
+  Drone& high = test::put(sc, st, 2, {22, 51}, Phase::perceive, 1);
+  perceive_and_plan(sc, st, d);
+  EXPECT_EQ(d.view.phase, Phase::perceive);
+  EXPECT_DOUBLE_EQ(d.view.altitude, 45);
+  ASSERT_FALSE(st.events.empty());
+  EXPECT_EQ(st.events.back().detail, "waiting for the column to clear before changing to a layer");
+  // The drone at 60 m gone: it changes to 60 m.
+  test::put(sc, st, 2, {150, 20}, Phase::perceive, 1);
+  (void)high;
+  st.events.clear();
+  perceive_and_plan(sc, st, d);
+  EXPECT_EQ(d.view.phase, Phase::change_layer);
+  EXPECT_DOUBLE_EQ(d.z_target, 60);
 }
 
 }  // namespace

@@ -605,7 +605,7 @@ namespace {
 void start_leg(const ScenarioDef& sc, State& st, Drone& d, LegPlan plan, int layer, double clock_at_start) {
   ++st.layer_choices[static_cast<std::size_t>(layer)];
   d.highest_layer = std::max(d.highest_layer, layer);
-  for (double z : plan.z) d.highest_layer = std::max(d.highest_layer, layer_above(sc, z - 1e-9));
+  for (double z : plan.z) d.highest_layer = std::max(d.highest_layer, layer_above(sc, z - 1e-3));
   ++d.replans;
   d.waits = 0;
   d.final_leg = plan.status.has(LegStatus::to_goal);

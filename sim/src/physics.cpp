@@ -144,8 +144,8 @@ void Physics::set_drone_mass(int id, double mass) {
 
 void Physics::set_drone_layer(int id, int layer) {
   b2Filter f;
-  f.categoryBits = layer < 0 ? 0 : static_cast<std::uint16_t>(kDroneBit0 << layer);
-  f.maskBits = layer < 0 ? 0 : static_cast<std::uint16_t>((kDroneBit0 << layer) | (1u << layer));
+  f.categoryBits = static_cast<std::uint16_t>(layer < 0 ? 0u : kDroneBit0 << layer);
+  f.maskBits = static_cast<std::uint16_t>(layer < 0 ? 0u : (kDroneBit0 << layer) | (1u << layer));
   impl_->drones[static_cast<std::size_t>(id)]->GetFixtureList()->SetFilterData(f);
 }
 

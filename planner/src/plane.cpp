@@ -109,6 +109,7 @@ PlaneCut cut_plane(const Grid& map, const TiltedPlane& plane, const PlaneCutDef&
     for (int j = j0; j <= j1; ++j)
       for (int i = i0; i <= i1; ++i) {
         if (out.grid.blocked(i, j)) continue;
+        if (def.keep_free_radius_m > 0 && (Vec2((i + 0.5) * p, (j + 0.5) * p) - out.to_grid(def.keep_free_centre)).norm() < def.keep_free_radius_m) continue;
         double zmin = std::numeric_limits<double>::infinity(), zmax = -zmin;
         Vec2 bmin = Vec2::Constant(std::numeric_limits<double>::infinity()), bmax = -bmin;
         for (int k = 0; k < 4; ++k) {

@@ -359,8 +359,9 @@ LegPlan plane_leg(const ScenarioDef& sc, State& st, Drone& d) {
   // perception stamps them, between their lowest and highest altitudes on
   // the way (plus the vertical separation). Not round the drone itself: it
   // can always start; what happens there is for the hover and in-flight checks.
+  q.cut.keep_free_centre = q.from;
+  q.cut.keep_free_radius_m = 2 * keep + 2 * q.cut.cell_m;
   if (sc.avoidance) {
-    const double keep_free = 2 * keep + 2 * q.cut.cell_m;
     for_each_drone_near(st, c, R + sc.drone.cruise_speed * horizon, [&](const Drone& o) {
       if (o.view.id == d.view.id || !active(o.view.phase) || o.view.altitude <= 0) return;
       double lo = o.view.altitude, hi = o.view.altitude;
@@ -372,8 +373,7 @@ LegPlan plane_leg(const ScenarioDef& sc, State& st, Drone& d) {
         const double tt = std::min(t, horizon);
         const Vec2 at = drone_position_after(sc, o, tt);
         const double half = sc.drone.radius + 1.0 + q.cut.cell_m / 2 + pad + std::min(5.0, 0.05 * v * tt);
-        if ((at - c).norm() > keep_free + half)
-          q.cut.extra.push_back({{{at.x() - half, at.y() - half}, {at.x() + half, at.y() - half}, {at.x() + half, at.y() + half}, {at.x() - half, at.y() + half}},
+        q.cut.extra.push_back({{{at.x() - half, at.y() - half}, {at.x() + half, at.y() - half}, {at.x() + half, at.y() + half}, {at.x() - half, at.y() + half}},
                                  hi + sc.vertical_separation, lo - sc.vertical_separation});
         if (tt >= horizon || o.view.phase != Phase::cruise) break;
       }

@@ -85,6 +85,13 @@ TEST(PlaneCut, MatchesHandComputedCellsOnATinyPrismWorld) {
   EXPECT_EQ(blocked_cells(cut_plane(map, plane, def).grid), (Cells{{1, 1}, {1, 2}, {0, 4}, {1, 4}, {2, 4}}));
   def.extra = {{{{1.2, 1.6}, {1.8, 1.6}, {1.8, 2.0}, {1.2, 2.0}}, 2.5, 2.0}};  // below the plane there: no cell
   EXPECT_EQ(blocked_cells(cut_plane(map, plane, def).grid), (Cells{{1, 1}, {0, 4}, {1, 4}, {2, 4}}));
+  // Round the drone itself the extra prisms block nothing (it must be able to start); the map still does.
+  def.extra = {{{{1.2, 1.6}, {1.8, 1.6}, {1.8, 2.0}, {1.2, 2.0}}, 3.5, 3.0}};
+  def.keep_free_centre = plane.at(Vec2(1.5, 2.5));  // the centre of cell (1, 2)
+  def.keep_free_radius_m = 0.5;
+  EXPECT_EQ(blocked_cells(cut_plane(map, plane, def).grid), (Cells{{1, 1}, {0, 4}, {1, 4}, {2, 4}}));
+  def.keep_free_centre = plane.at(Vec2(1.5, 1.5));  // over the prism on the map
+  EXPECT_EQ(blocked_cells(cut_plane(map, plane, def).grid), (Cells{{1, 1}, {1, 2}, {0, 4}, {1, 4}, {2, 4}}));
 }
 
 TEST(PlaneCut, AHorizontalPlaneIsTheLayerCellForCell) {

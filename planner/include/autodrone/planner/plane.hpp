@@ -93,6 +93,11 @@ struct PlaneCutDef {
   /// must be able to leave it, and to come to it. Obstacles still block there.
   std::vector<Vec3> band_exempt;
   double band_exempt_radius_m = 0;
+  /// The extra prisms never block a cell whose centre lies within this many
+  /// plane metres of keep_free_centre (the drone itself must be able to start,
+  /// as perception keeps its own surroundings open; 0: no such disc).
+  Vec3 keep_free_centre{0, 0, 0};
+  double keep_free_radius_m = 0;
 };
 
 /// A plane cut into a grid: cell (i, j) covers plane coordinates

@@ -1,13 +1,13 @@
 add_executable(autodrone-bench-planner planner_bench.cpp)
-target_link_libraries(autodrone-bench-planner PRIVATE autodrone::planner CLI11::CLI11 autodrone_warnings)
+target_link_libraries(autodrone-bench-planner PRIVATE autodrone::planner autodrone::draw CLI11::CLI11 autodrone_warnings)
 target_compile_definitions(autodrone-bench-planner PRIVATE AUTODRONE_MAPS_DIR="${PROJECT_SOURCE_DIR}/scenarios/maps")
 # The sim bench also steps raw Box2D beside each run (its ceiling), so it links Box2D itself.
 find_package(box2d REQUIRED)
 add_executable(autodrone-bench-sim sim_bench.cpp)
-target_link_libraries(autodrone-bench-sim PRIVATE autodrone::sim box2d::box2d CLI11::CLI11 autodrone_warnings)
+target_link_libraries(autodrone-bench-sim PRIVATE autodrone::sim autodrone::draw box2d::box2d CLI11::CLI11 autodrone_warnings)
 # Streaming: links only the DDS side; runs the server and the city generator as processes.
 add_executable(autodrone-bench-dds dds_bench.cpp)
-target_link_libraries(autodrone-bench-dds PRIVATE autodrone::idl CLI11::CLI11 autodrone_warnings)
+target_link_libraries(autodrone-bench-dds PRIVATE autodrone::idl autodrone::draw CLI11::CLI11 autodrone_warnings)
 add_dependencies(autodrone-bench-dds autodrone-server autodrone-bench-sim)
 # Memory per drone: links only the sim.
 add_executable(autodrone-bench-memory memory_bench.cpp)

@@ -5,6 +5,7 @@
 // (cyclonedds-tools) measures the machine's ceiling between two processes.
 // Links only the DDS types and wrapper: the server and the city generator
 // (autodrone-bench-sim --write-scenario) run as separate processes.
+#include "autodrone/draw/plot.hpp"
 #include "autodrone/dds/dds.hpp"
 #include "autodrone/dds/topics.hpp"
 
@@ -26,13 +27,13 @@
 #include <cstring>
 #include <fcntl.h>
 #include <regex>
-#include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
 
 extern char** environ;
 namespace dds = autodrone::dds;
+namespace draw = autodrone::draw;
 namespace fs = std::filesystem;
 using namespace std::chrono_literals;
 
@@ -249,32 +250,17 @@ int main(int argc, char** argv) {
     csv << r.drones << "," << r.rate_hz << "," << r.subscribers << "," << r.samples_per_s << "," << r.loss << "," << r.latency_p50_us << ","
         << r.latency_p99_us << "," << r.snapshot_hz << "," << r.skipped << "," << r.rtf_mean << "," << r.rtf_min << "," << ceiling_ks << "\n";
   // Bars: delivered samples/s per case, against the ddsperf ceiling.
-  std::ostringstream os;
-  const double W = 600, H = 340, L = 70, B = 60;
-  const double ymax = std::max(ceiling_ks * 1000, 1.0) * 1.1;
-  auto Y = [&](double v) { return H - B - (H - B - 20) * v / ymax; };
-  os << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << W << "\" height=\"" << H << "\" font-family=\"sans-serif\" font-size=\"11\">\n"
-     << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
-  for (int k = 0; k <= 5; ++k) {
-    const double v = ymax * k / 5;
-    os << "<line x1=\"" << L << "\" x2=\"" << W - 20 << "\" y1=\"" << Y(v) << "\" y2=\"" << Y(v) << "\" stroke=\"#eee\"/><text x=\"" << L - 6 << "\" y=\""
-       << Y(v) + 4 << "\" text-anchor=\"end\">" << std::lround(v / 1000) << "k</text>\n";
+  draw::Canvas canvas(600, 340);
+  draw::ChartDef chart;
+  chart.x_label = "DroneState samples/s delivered (all subscribers), at " + draw::tick_label(rate) + " Hz, sim at real time";
+  for (const CaseResult& r : results) {
+    char note[64];
+    std::snprintf(note, sizeof note, "loss %.2f %%, x%.2f", 100 * r.loss, r.rtf_mean);
+    chart.bars.push_back({std::to_string(r.drones) + " x " + std::to_string(r.subscribers) + " sub", note, r.samples_per_s, draw::palette(0)});
   }
-  os << "<line x1=\"" << L << "\" x2=\"" << W - 20 << "\" y1=\"" << Y(ceiling_ks * 1000) << "\" y2=\"" << Y(ceiling_ks * 1000)
-     << "\" stroke=\"#d62728\" stroke-dasharray=\"5,3\"/><text x=\"" << W - 24 << "\" y=\"" << Y(ceiling_ks * 1000) - 4
-     << "\" text-anchor=\"end\" fill=\"#d62728\">ddsperf ceiling, reliable 64 B</text>\n";
-  const double bw = (W - L - 40) / static_cast<double>(std::max<std::size_t>(results.size(), 1));
-  for (std::size_t k = 0; k < results.size(); ++k) {
-    const CaseResult& r = results[k];
-    const double x = L + 10 + static_cast<double>(k) * bw;
-    os << "<rect x=\"" << x << "\" y=\"" << Y(r.samples_per_s) << "\" width=\"" << bw * 0.7 << "\" height=\"" << H - B - Y(r.samples_per_s)
-       << "\" fill=\"#1f77b4\"/><text x=\"" << x + bw * 0.35 << "\" y=\"" << H - B + 14 << "\" text-anchor=\"middle\">" << r.drones << " x "
-       << r.subscribers << " sub</text><text x=\"" << x + bw * 0.35 << "\" y=\"" << H - B + 28 << "\" text-anchor=\"middle\">loss "
-       << std::round(r.loss * 1e4) / 100.0 << " %, x" << std::round(r.rtf_mean * 100) / 100.0 << "</text>\n";
-  }
-  os << "<text x=\"" << W / 2 << "\" y=\"" << H - 10 << "\" text-anchor=\"middle\">DroneState samples/s delivered (all subscribers), at " << rate
-     << " Hz, sim at real time</text>\n</svg>\n";
-  std::ofstream(out_dir + "/dds.svg") << os.str();
-  std::printf("wrote %s/{dds.csv,dds.svg}\n", out_dir.c_str());
+  chart.references = {{ceiling_ks * 1000, "ddsperf ceiling, reliable 64 B"}};
+  draw::draw_chart(canvas, chart, 0, 0, 600, 340);
+  draw::write_plot(canvas, out_dir + "/dds");
+  std::printf("wrote %s/{dds.csv,dds.svg,dds.png}\n", out_dir.c_str());
   return 0;
 }

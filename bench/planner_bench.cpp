@@ -6,6 +6,7 @@
 //  scale  g = 256, 512, 1024 at 20 %: build, warm-up, query median / p95, memory
 //  maps   every MovingAI map with its .scen queries
 //  update a 3x3 obstacle moving one cell on 1024 x 1024: update vs rebuild
+#include "autodrone/draw/plot.hpp"
 #include "autodrone/planner/planner.hpp"
 
 #include <CLI/CLI.hpp>
@@ -20,9 +21,10 @@
 #include <fstream>
 #include <functional>
 #include <random>
-#include <sstream>
 
 namespace ap = autodrone::planner;
+namespace draw = autodrone::draw;
+using draw::write_plot;
 namespace fs = std::filesystem;
 
 namespace {
@@ -121,49 +123,6 @@ QueryFigures measure_queries(const ap::Grid& grid, const std::vector<std::pair<a
   return f;
 }
 
-struct Series {
-  std::string name, color;
-  std::vector<std::pair<double, double>> points;  // x, milliseconds
-};
-
-// One panel of the plot: log-scale time against x.
-void panel(std::ostringstream& os, double ox, double oy, double w, double h, const std::string& xlabel,
-           const std::vector<Series>& series) {
-  double xmax = 0, ymin = 1e300, ymax = 0;
-  for (const auto& s : series)
-    for (auto [x, y] : s.points) {
-      xmax = std::max(xmax, x);
-      ymin = std::min(ymin, std::max(y, 1e-4));
-      ymax = std::max(ymax, y);
-    }
-  const double l0 = std::floor(std::log10(ymin)), l1 = std::ceil(std::log10(std::max(ymax, ymin * 10)));
-  auto X = [&](double x) { return ox + 50 + (w - 60) * x / xmax; };
-  auto Y = [&](double y) { return oy + h - 40 - (h - 60) * (std::log10(std::max(y, 1e-4)) - l0) / (l1 - l0); };
-  os << "<rect x=\"" << ox + 50 << "\" y=\"" << oy + 20 << "\" width=\"" << w - 60 << "\" height=\"" << h - 60
-     << "\" fill=\"none\" stroke=\"#444\"/>\n";
-  for (double l = l0; l <= l1; l += 1) {
-    os << "<line x1=\"" << ox + 50 << "\" x2=\"" << ox + w - 10 << "\" y1=\"" << Y(std::pow(10, l)) << "\" y2=\"" << Y(std::pow(10, l))
-       << "\" stroke=\"#ddd\" stroke-dasharray=\"3,3\"/>\n";
-    os << "<text x=\"" << ox + 46 << "\" y=\"" << Y(std::pow(10, l)) + 4 << "\" font-size=\"10\" text-anchor=\"end\">1e" << l << "</text>\n";
-  }
-  for (int k = 0; k <= 4; ++k) {
-    const double x = xmax * k / 4;
-    os << "<text x=\"" << X(x) << "\" y=\"" << oy + h - 26 << "\" font-size=\"10\" text-anchor=\"middle\">" << std::lround(x) << "</text>\n";
-  }
-  os << "<text x=\"" << ox + w / 2 << "\" y=\"" << oy + h - 8 << "\" font-size=\"11\" text-anchor=\"middle\">" << xlabel << "</text>\n";
-  os << "<text x=\"" << ox + 12 << "\" y=\"" << oy + h / 2 << "\" font-size=\"11\" transform=\"rotate(-90 " << ox + 12 << " " << oy + h / 2
-     << ")\" text-anchor=\"middle\">time (ms, log)</text>\n";
-  int legend = 0;
-  for (const auto& s : series) {
-    os << "<polyline fill=\"none\" stroke=\"" << s.color << "\" stroke-width=\"2\" points=\"";
-    for (auto [x, y] : s.points) os << X(x) << "," << Y(y) << " ";
-    os << "\"/>\n";
-    for (auto [x, y] : s.points) os << "<circle cx=\"" << X(x) << "\" cy=\"" << Y(y) << "\" r=\"3\" fill=\"" << s.color << "\"/>\n";
-    os << "<text x=\"" << ox + 58 << "\" y=\"" << oy + 34 + 13 * legend++ << "\" font-size=\"10\" fill=\"" << s.color << "\">" << s.name
-       << "</text>\n";
-  }
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -183,8 +142,11 @@ int main(int argc, char** argv) {
 
   std::ofstream fig(out_dir + "/fig2.csv");
   fig << "experiment,g,obstacles,method,build_us,query_us,total_us,length\n";
-  std::vector<Series> panel_a{{"paper method", "#d62728", {}}, {"fast method", "#1f77b4", {}}, {"paper (Jana and Jana, as published)", "#999999", {}}};
-  std::vector<Series> panel_b = panel_a, panel_c = panel_a;
+  // Each panel: milliseconds against its x, the published figures beside ours.
+  std::vector<draw::Series> panel_a{{"paper method", draw::rgb("#d62728"), {}, {}},
+                                    {"fast method", draw::rgb("#1f77b4"), {}, {}},
+                                    {"paper (Jana and Jana, as published)", draw::rgb("#999999"), {}, {}, true}};
+  std::vector<draw::Series> panel_b = panel_a, panel_c = panel_a;
   const double paper_a[][2] = {{5, 0.009}, {10, 0.027}, {20, 0.076}, {30, 0.361}, {40, 1.135}, {50, 2.829}, {60, 6.907}, {70, 12.145}, {80, 22.809}};
   const double paper_b[][2] = {{5, 0.061}, {10, 0.024}, {20, 0.039}, {40, 0.032}, {80, 0.037}, {160, 0.043}};
   const double paper_c[][2] = {{40, 0.063}, {80, 0.208}, {160, 0.632}, {320, 2.002}, {640, 6.663}, {1280, 22.809}};
@@ -192,7 +154,7 @@ int main(int argc, char** argv) {
   for (auto& p : paper_b) panel_b[2].points.push_back({p[0], p[1] * 1000});
   for (auto& p : paper_c) panel_c[2].points.push_back({p[0], p[1] * 1000});
 
-  auto experiment = [&](const char* name, int g, int obstacles, std::vector<Series>& series, double x) {
+  auto experiment = [&](const char* name, int g, int obstacles, std::vector<draw::Series>& series, double x) {
     // The paper method on the first map; the fast method's medians over
     // `maps` seeded maps (one map can be a lucky or an unlucky draw).
     std::vector<ap::Grid> grids;
@@ -238,14 +200,18 @@ int main(int argc, char** argv) {
                                               << "80,1280," << median(warm_up_us) << "," << median(warm_q) << "," << pct(warm_q, 0.95) << "\n";
   }
   {
-    std::ostringstream os;
-    os << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"1200\" height=\"340\" font-family=\"sans-serif\">\n"
-          "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
-    panel(os, 0, 0, 400, 320, "(a) grid size g, g^2/5 obstacles", panel_a);
-    panel(os, 400, 0, 400, 320, "(b) grid size g, 20 obstacles", panel_b);
-    panel(os, 800, 0, 400, 320, "(c) obstacles o on 80 x 80", panel_c);
-    os << "</svg>\n";
-    std::ofstream(out_dir + "/fig2.svg") << os.str();
+    draw::Canvas canvas(1200, 340);
+    const std::pair<const char*, std::vector<draw::Series>*> panels[] = {
+        {"(a) grid size g, g^2/5 obstacles", &panel_a}, {"(b) grid size g, 20 obstacles", &panel_b}, {"(c) obstacles o on 80 x 80", &panel_c}};
+    for (int k = 0; k < 3; ++k) {
+      draw::ChartDef chart;
+      chart.x_label = panels[k].first;
+      chart.y_label = "time (ms, log)";
+      chart.log_y = true;
+      chart.series = *panels[k].second;
+      draw::draw_chart(canvas, chart, 400.0 * k, 0, 400, 340);
+    }
+    write_plot(canvas, out_dir + "/fig2");
   }
 
   // Scale: random 20 % maps, random queries between free cell centres.
@@ -320,6 +286,6 @@ int main(int argc, char** argv) {
     std::ofstream(out_dir + "/update.csv") << "g,update_median_us,rebuild_us,rewarm_us\n"
                                            << g << "," << median(upd) << "," << rebuild << "," << rewarm << "\n";
   }
-  std::printf("wrote %s/{fig2.csv,fig2.svg,fig2_warm.csv,scale.csv,maps.csv,update.csv}\n", out_dir.c_str());
+  std::printf("wrote %s/{fig2.csv,fig2.svg,fig2.png,fig2_warm.csv,scale.csv,maps.csv,update.csv}\n", out_dir.c_str());
   return 0;
 }

@@ -2,6 +2,7 @@
 // (buildings 10-120 m tall), 3 layers, 20 moving obstacles, a base per 10 drones, orders
 // keeping the fleet busy, planning included. Prints figures, writes CSV and
 // an SVG plot.
+#include "autodrone/draw/plot.hpp"
 #include "autodrone/sim/world.hpp"
 
 #include <CLI/CLI.hpp>
@@ -18,6 +19,7 @@
 #include <sstream>
 
 namespace sim = autodrone::sim;
+namespace draw = autodrone::draw;
 namespace ap = autodrone::planner;
 
 namespace {
@@ -166,7 +168,7 @@ int main(int argc, char** argv) {
   std::ofstream csv(out_dir + "/sim.csv");
   csv << "drones,sim_s,wall_s,real_time_factor,steps,delivered,orders,collisions,separation_losses,planner_calls,planner_p99_us,peak_rss_mb,"
          "raw_box2d_factor\n";
-  std::vector<std::pair<double, double>> points;
+  std::vector<std::pair<double, double>> points, raw_points;
   for (int n : counts) {
     const auto t_build = std::chrono::steady_clock::now();
     std::vector<Box> boxes;
@@ -190,6 +192,7 @@ int main(int argc, char** argv) {
     const double rtf = m.sim_time / wall;
     points.push_back({n, rtf});
     const double raw = raw_box2d_factor(def, boxes, n, 300);
+    raw_points.push_back({n, raw});
     std::printf("%6d drones: %6.0f s simulated in %7.2f s wall = %8.1fx real time (world built in %.2f s); delivered %d of %d, collisions %d, "
                 "separation losses %d, planner calls %llu (p99 %.0f us), peak RSS %ld MB; raw Box2D with %d awake bodies: %.1fx\n",
                 n, m.sim_time, wall, rtf, build_s, m.delivered, m.orders, m.collisions, m.separation_losses,
@@ -197,26 +200,17 @@ int main(int argc, char** argv) {
     csv << n << "," << m.sim_time << "," << wall << "," << rtf << "," << m.steps << "," << m.delivered << "," << m.orders << "," << m.collisions << ","
         << m.separation_losses << "," << m.planner_calls << "," << m.planner_us_p99 << "," << u.ru_maxrss / 1024 << "," << raw << "\n";
   }
-  // Log-log plot of the real-time factor against the fleet size.
-  std::ostringstream os;
-  const double W = 560, H = 360, L = 60, B = 50;
-  auto X = [&](double n) { return L + (W - L - 20) * (std::log10(n) - 1) / 3; };
-  auto Y = [&](double r) { return H - B - (H - B - 20) * (std::log10(std::max(r, 0.1)) + 1) / 6; };
-  os << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << W << "\" height=\"" << H << "\" font-family=\"sans-serif\" font-size=\"11\">\n"
-     << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
-  for (int e = -1; e <= 5; ++e)
-    os << "<line x1=\"" << L << "\" x2=\"" << W - 20 << "\" y1=\"" << Y(std::pow(10, e)) << "\" y2=\"" << Y(std::pow(10, e)) << "\" stroke=\"#ddd\"/>"
-       << "<text x=\"" << L - 6 << "\" y=\"" << Y(std::pow(10, e)) + 4 << "\" text-anchor=\"end\">" << std::pow(10, e) << "x</text>\n";
-  for (int e = 1; e <= 4; ++e)
-    os << "<text x=\"" << X(std::pow(10, e)) << "\" y=\"" << H - B + 16 << "\" text-anchor=\"middle\">" << std::pow(10, e) << "</text>\n";
-  os << "<line x1=\"" << L << "\" x2=\"" << W - 20 << "\" y1=\"" << Y(1) << "\" y2=\"" << Y(1) << "\" stroke=\"#999\" stroke-dasharray=\"4,3\"/>\n";
-  os << "<polyline fill=\"none\" stroke=\"#1f77b4\" stroke-width=\"2\" points=\"";
-  for (auto [n, r] : points) os << X(n) << "," << Y(r) << " ";
-  os << "\"/>\n";
-  for (auto [n, r] : points) os << "<circle cx=\"" << X(n) << "\" cy=\"" << Y(r) << "\" r=\"4\" fill=\"#1f77b4\"/>\n";
-  os << "<text x=\"" << W / 2 << "\" y=\"" << H - 12 << "\" text-anchor=\"middle\">drones (2 km x 2 km, 20 % obstacles, planning included)</text>\n"
-     << "<text x=\"14\" y=\"" << H / 2 << "\" transform=\"rotate(-90 14 " << H / 2 << ")\" text-anchor=\"middle\">real-time factor</text>\n</svg>\n";
-  std::ofstream(out_dir + "/sim.svg") << os.str();
-  std::printf("wrote %s/{sim.csv,sim.svg}\n", out_dir.c_str());
+  // Log-log plot of the real-time factor against the fleet size, raw Box2D beside it.
+  draw::Canvas canvas(560, 360);
+  draw::ChartDef chart;
+  chart.x_label = "drones (2 km x 2 km, 20 % obstacles, planning included)";
+  chart.y_label = "real-time factor";
+  chart.log_x = chart.log_y = true;
+  chart.y_suffix = "x";
+  chart.series = {{"AutoDrone", draw::palette(0), points, {}}, {"raw Box2D, as many bodies", draw::palette(1), raw_points, {}, true}};
+  chart.references = {{1, "real time", {150, 150, 150}}};
+  draw::draw_chart(canvas, chart, 0, 0, 560, 360);
+  draw::write_plot(canvas, out_dir + "/sim");
+  std::printf("wrote %s/{sim.csv,sim.svg,sim.png}\n", out_dir.c_str());
   return 0;
 }

@@ -132,3 +132,8 @@ add_executable(scenario_tests scenarios/paper_scenarios_test.cpp)
 target_link_libraries(scenario_tests PRIVATE autodrone::sim nlohmann_json::nlohmann_json GTest::gtest_main autodrone_warnings)
 target_compile_definitions(scenario_tests PRIVATE AUTODRONE_SCENARIOS_DIR="${PROJECT_SOURCE_DIR}/scenarios")
 gtest_discover_tests(scenario_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "scenario;small")
+
+# tools/draw: the drawing surface and the charts, one test file a source file.
+add_executable(draw_tests draw/canvas_test.cpp draw/plot_test.cpp)
+target_link_libraries(draw_tests PRIVATE autodrone::draw ${STB_LIBRARY} GTest::gtest_main autodrone_warnings)
+gtest_discover_tests(draw_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS small)

@@ -6,6 +6,7 @@
 #include "dds_bridge.hpp"
 #include "report.hpp"
 #include "session.hpp"
+#include "run_render.hpp"
 
 #include <CLI/CLI.hpp>
 
@@ -15,6 +16,7 @@
 #include <atomic>
 #include <csignal>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <optional>
@@ -22,6 +24,8 @@
 
 namespace sim = autodrone::sim;
 namespace server = autodrone::server;
+namespace render = autodrone::render;
+namespace draw = autodrone::draw;
 using Clock = std::chrono::steady_clock;
 
 namespace {
@@ -51,6 +55,12 @@ int main(int argc, char** argv) {
   app.add_option("--events", events_path, "write the event log (JSON lines) here");
   app.add_option("--seed", seed, "override the scenario's seed");
   app.add_flag("--quiet", quiet, "no progress line");
+  std::vector<std::string> render_paths;
+  app.add_option("--render", render_paths, "draw the run when it ends: FILE.svg or FILE.png (repeat for both)")
+      ->check([](const std::string& f) {
+        const auto ext = std::filesystem::path(f).extension();
+        return ext == ".svg" || ext == ".png" ? std::string() : f + ": --render writes FILE.svg or FILE.png";
+      });
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -69,7 +79,11 @@ int main(int argc, char** argv) {
   if (!events_path.empty()) events.open(events_path);
   for (const auto& [path, ok] : {std::pair{events_path, events.good()}, std::pair{report_path, !!std::ofstream(report_path, std::ios::app)}})
     if (!path.empty() && !ok) { std::cerr << "autodrone-server: " << path << ": cannot write\n"; return 2; }
+  for (const std::string& path : render_paths)
+    if (!std::ofstream(path, std::ios::app)) { std::cerr << "autodrone-server: " << path << ": cannot write\n"; return 2; }
   sim::World world(def);
+  std::optional<render::RunTracer> tracer;
+  if (!render_paths.empty()) tracer.emplace(world);
   server::RunState run{0, fast ? 0 : speed, start_paused, false};
   server::Pace pace{run.speed};
   std::optional<server::DdsBridge> bridge;
@@ -103,6 +117,7 @@ int main(int argc, char** argv) {
         world.step();
         if (session && session->stepped()) status_changed = true;
         for (const sim::Event& e : world.step_events()) events << sim::to_json_line(e) << '\n';
+        if (tracer) tracer->add(world, world.step_events());
         if (bridge) bridge->after_step(seconds_since(t0));
       } else {
         bridge->after_step(seconds_since(t0));  // keeps state flowing to late joiners while paused
@@ -140,9 +155,18 @@ int main(int argc, char** argv) {
                            !early ? "" : g_signalled ? "a signal" : stopped ? "a stop command" : ""};
   const sim::Metrics m = world.metrics();
   const auto failed = server::judge(world, m, end);
+  const nlohmann::json report = server::make_report(world, m, end, failed);
   if (!report_path.empty()) {
     std::ofstream out(report_path);
-    if (!(out << server::make_report(world, m, end, failed).dump(2) << "\n")) { std::cerr << "autodrone-server: " << report_path << ": cannot write\n"; return 2; }
+    if (!(out << report.dump(2) << "\n")) { std::cerr << "autodrone-server: " << report_path << ": cannot write\n"; return 2; }
+  }
+  if (tracer) {
+    const draw::Canvas picture = draw::draw_run(tracer->picture(world, render::figures_line(report)));
+    for (const std::string& path : render_paths) {
+      std::string error;
+      const bool ok = std::filesystem::path(path).extension() == ".png" ? picture.write_png(path, &error) : picture.write_svg(path, &error);
+      if (!ok) { std::cerr << "autodrone-server: " << error << "\n"; return 2; }
+    }
   }
   std::printf("%s\n", server::summary_line(world, m, end).c_str());
   for (const std::string& f : failed) std::printf("expect failed: %s\n", f.c_str());

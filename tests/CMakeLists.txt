@@ -96,6 +96,9 @@ set_tests_properties(scenario.determinism PROPERTIES LABELS "scenario;small" TIM
 add_test(NAME cli.server_interrupted COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/interrupt_test.sh $<TARGET_FILE:autodrone-server>
          ${CMAKE_CURRENT_BINARY_DIR}/interrupt)
 set_tests_properties(cli.server_interrupted PROPERTIES LABELS small TIMEOUT 60)
+add_test(NAME cli.render COMMAND ${CMAKE_COMMAND} -DSERVER=$<TARGET_FILE:autodrone-server> -DRENDER=$<TARGET_FILE:autodrone-render>
+         -DWORK=${CMAKE_CURRENT_BINARY_DIR}/render-cli -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/render_cli_test.cmake)
+set_tests_properties(cli.render PROPERTIES LABELS small TIMEOUT 120)
 add_test(NAME cli.server_bad_inputs COMMAND ${CMAKE_COMMAND} -DSERVER=$<TARGET_FILE:autodrone-server>
          -DWORK=${CMAKE_CURRENT_BINARY_DIR}/server-cli -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/server_cli_test.cmake)
 
@@ -137,3 +140,8 @@ gtest_discover_tests(scenario_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "scen
 add_executable(draw_tests draw/canvas_test.cpp draw/plot_test.cpp)
 target_link_libraries(draw_tests PRIVATE autodrone::draw ${STB_LIBRARY} GTest::gtest_main autodrone_warnings)
 gtest_discover_tests(draw_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS small)
+
+# apps: the picture of a run from the world, an event log and a recording.
+add_executable(apps_tests apps/run_render_test.cpp)
+target_link_libraries(apps_tests PRIVATE autodrone::run_render GTest::gtest_main autodrone_warnings)
+gtest_discover_tests(apps_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS small)

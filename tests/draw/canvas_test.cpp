@@ -34,6 +34,14 @@ TEST(Canvas, ARectCoversItsPixelsAndHalfAPixelAtAHalfEdge) {
   const ad::Rgb half = pixel(px, 10, 5, 3);  // x 5..5.5 is half covered
   EXPECT_EQ(half.r, 255);
   EXPECT_NEAR(half.g, 128, 1);
+  // Crisp rectangles that tile a row of pixels cover it whole, with no seam.
+  ad::Canvas t(10, 4);
+  t.rect(0, 0.5, 10, 1.25, kBlue, 1, true);
+  t.rect(0, 1.75, 10, 1.25, kBlue, 1, true);
+  const auto tp = t.raster();
+  EXPECT_EQ(pixel(tp, 10, 4, 1), kBlue);
+  EXPECT_EQ(pixel(tp, 10, 4, 2), kBlue);
+  EXPECT_NE(t.svg().find("crispEdges"), std::string::npos);
 }
 
 TEST(Canvas, OpacityBlendsOverWhatIsBelow) {

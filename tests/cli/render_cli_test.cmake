@@ -1,0 +1,35 @@
+# Pictures of a run as a user makes them: the server's --render, and
+# autodrone-render from the event log and report; exit codes for bad input.
+file(MAKE_DIRECTORY ${WORK})
+file(WRITE ${WORK}/ok.yaml "name: strip\nworld: {cell: 2}\nmap:\n  rows: |\n    ........\nbases:\n  - {name: home, position: [1, 1]}\norders:\n  - {id: a, to: [15, 1]}\n")
+file(WRITE ${WORK}/bad.jsonl "{\"t\":1.0,\"type\":\"delivered\",\"drone\":0,\"x\":1.0,\"y\":1.0}\nnot json\n")
+include(${CMAKE_CURRENT_LIST_DIR}/expect_run.cmake)
+
+expect_run(${SERVER} 0 "delivered 1/1" --scenario ${WORK}/ok.yaml --no-dds --fast --until-done --report ${WORK}/r.json --events ${WORK}/e.jsonl
+           --render ${WORK}/run.svg --render ${WORK}/run.png)
+expect_run(${SERVER} 2 "--render writes FILE.svg or FILE.png" --scenario ${WORK}/ok.yaml --no-dds --render ${WORK}/run.txt)
+expect_run(${SERVER} 2 "cannot write" --scenario ${WORK}/ok.yaml --no-dds --render /nonexistent-dir/run.svg)
+expect_run(${RENDER} 0 "1 tracks, 1 deliveries" --scenario ${WORK}/ok.yaml --events ${WORK}/e.jsonl --report ${WORK}/r.json
+           --svg ${WORK}/again.svg --png ${WORK}/again.png --colour phase)
+expect_run(${RENDER} 2 "give a recording, or --scenario with --events")
+expect_run(${RENDER} 2 "give --svg FILE, --png FILE or both" --scenario ${WORK}/ok.yaml --events ${WORK}/e.jsonl)
+expect_run(${RENDER} 2 "bad.jsonl:2: not JSON" --scenario ${WORK}/ok.yaml --events ${WORK}/bad.jsonl --svg ${WORK}/x.svg)
+expect_run(${RENDER} 2 "missing.jsonl: cannot read" ${WORK}/missing.jsonl --svg ${WORK}/x.svg)
+expect_run(${RENDER} 2 "e.jsonl:1: an event log, not a recording" ${WORK}/e.jsonl --svg ${WORK}/x.svg)
+file(WRITE ${WORK}/empty.jsonl "{\"autodrone_recording\":1,\"domain\":0}\n")
+expect_run(${RENDER} 2 "empty.jsonl: no World sample" ${WORK}/empty.jsonl --svg ${WORK}/x.svg)
+
+foreach(f run.svg again.svg)
+  file(READ ${WORK}/${f} svg)
+  foreach(want "<svg " ">strip<" "delivered 1 of 1" ">delivered \\(1\\)<" "<polyline")
+    if(NOT svg MATCHES "${want}")
+      message(FATAL_ERROR "${f} lacks ${want}")
+    endif()
+  endforeach()
+endforeach()
+foreach(f run.png again.png)
+  file(READ ${WORK}/${f} head LIMIT 8 HEX)
+  if(NOT head STREQUAL "89504e470d0a1a0a")
+    message(FATAL_ERROR "${f} is not a PNG (starts ${head})")
+  endif()
+endforeach()

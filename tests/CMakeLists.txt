@@ -145,3 +145,15 @@ gtest_discover_tests(draw_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS small)
 add_executable(apps_tests apps/run_render_test.cpp)
 target_link_libraries(apps_tests PRIVATE autodrone::run_render GTest::gtest_main autodrone_warnings)
 gtest_discover_tests(apps_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS small)
+
+# clients/view: the frame and the web server of the live view (no DDS needed).
+add_executable(view_tests clients/frame_test.cpp clients/web_server_test.cpp)
+target_link_libraries(view_tests PRIVATE autodrone_view_web GTest::gtest_main autodrone_warnings)
+gtest_discover_tests(view_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS small)
+
+# The live view in a real browser (Debian's chromium, playwright-core from
+# tests/browser/package-lock.json); screenshots land in build/<preset>/tests/browser-view.
+add_test(NAME browser.view COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/browser/view_test.sh $<TARGET_FILE_DIR:autodrone-server> 90
+         ${CMAKE_CURRENT_BINARY_DIR}/browser-view)
+set_tests_properties(browser.view PROPERTIES LABELS browser TIMEOUT 300 RUN_SERIAL ON
+                     ENVIRONMENT "CYCLONEDDS_URI=file://${PROJECT_SOURCE_DIR}/idl/cyclonedds.xml")

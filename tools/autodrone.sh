@@ -8,11 +8,13 @@ cd "$(dirname "$0")/.."
 
 # What the build uses, and nothing else (CMakeLists.txt finds each).
 PACKAGES=(cmake ninja-build g++ libeigen3-dev libbox2d-dev cyclonedds-dev cyclonedds-tools
-          libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libgtest-dev libstb-dev)
+          libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libgtest-dev libstb-dev libboost-dev)
+# The browser tests: Debian's chromium, and Node.js with npm for playwright-core.
+BROWSER_PACKAGES=(chromium nodejs)
 
 install_missing() {
   local missing=()
-  for p in "${PACKAGES[@]}"; do
+  for p in "${PACKAGES[@]}" "$@"; do
     dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
   done
   if ((${#missing[@]})); then
@@ -22,6 +24,18 @@ install_missing() {
     $sudo apt-get update -qq
     DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}"
   fi
+}
+
+# npm ships with some Node.js builds (NodeSource's) and apart in Debian's: install it only when missing.
+install_browser_tests() {
+  install_missing "${BROWSER_PACKAGES[@]}"
+  if ! command -v npm >/dev/null; then
+    local sudo=""
+    [ "$(id -u)" -eq 0 ] || sudo="sudo"
+    DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends npm
+  fi
+  echo "== npm ci (tests/browser: playwright-core, as locked)"
+  (cd tests/browser && npm ci --no-audit --no-fund --loglevel=error)
 }
 
 build() {
@@ -37,16 +51,34 @@ case "$cmd" in
     install_missing
     build dev
     mkdir -p build/out
-    echo "== the default scenario, streamed over DDS on loopback (domain 0): scenarios/delivery/city.yaml"
-    echo "   (report and events in build/out/; to watch it live: build/bin/autodrone-server --scenario scenarios/delivery/city.yaml --speed 20 & build/bin/autodrone-top)"
-    build/bin/autodrone-server --scenario scenarios/delivery/city.yaml --fast --until-done \
-      --report build/out/city.report.json --events build/out/city.events.jsonl
+    # The live view serves on 127.0.0.1 only; another port if 8080 is taken.
+    export CYCLONEDDS_URI=${CYCLONEDDS_URI:-file://$PWD/idl/cyclonedds.xml}
+    build/bin/autodrone-view --port "${AUTODRONE_VIEW_PORT:-8080}" >build/out/view.out 2>&1 &
+    view=$!
+    trap 'kill $view 2>/dev/null || true' EXIT
+    sleep 0.5
+    if ! kill -0 $view 2>/dev/null; then
+      build/bin/autodrone-view --port 0 >build/out/view.out 2>&1 &
+      view=$!
+      sleep 0.5
+    fi
+    url=$(grep -o 'http://127.0.0.1:[0-9]*/' build/out/view.out || echo "(the view did not start: see build/out/view.out)")
+    speed=${AUTODRONE_SPEED:-50}
+    echo "== the default scenario, streamed over DDS on loopback (domain 0): scenarios/delivery/city.yaml at ${speed}x real time"
+    echo "   watch it live: open $url in a browser (click the map to order a delivery; pause, step and speed in the panel)"
+    echo "   (AUTODRONE_SPEED=0 runs it as fast as it goes; report, events and a picture of the run land in build/out/)"
+    pace=(--speed "$speed")
+    [ "$speed" = 0 ] && pace=(--fast)
+    build/bin/autodrone-server --scenario scenarios/delivery/city.yaml "${pace[@]}" --until-done \
+      --report build/out/city.report.json --events build/out/city.events.jsonl --render build/out/city.svg --render build/out/city.png
+    echo "== the run as a picture: build/out/city.svg and build/out/city.png"
     echo "== the planner on the paper's Fig. 3(a) layout (SVG: build/out/fig3a.svg)"
     build/bin/autodrone-plan --map scenarios/maps/paper/fig3a.txt --cell-size 3 --from 0,0 --to 18,12 \
       --method paper --svg build/out/fig3a.svg
     ;;
   test)
     install_missing
+    install_browser_tests
     build ci
     echo "== tests"
     (cd build/ci && ctest --output-on-failure -j "$(nproc)" --timeout 900)
@@ -55,11 +87,12 @@ case "$cmd" in
     if [ "${AUTODRONE_SKIP_ASAN:-0}" != 1 ]; then
       build asan
       echo "== tests under ASan + UBSan"
-      (cd build/asan && ctest --output-on-failure -j "$(nproc)" --timeout 1800 -L 'planner|sim|dds|small' -LE pace)
+      (cd build/asan && ctest --output-on-failure -j "$(nproc)" --timeout 1800 -L 'planner|sim|dds|small' -LE 'pace|browser')
     fi
     ;;
   bench)
     install_missing
+    install_browser_tests
     build dev
     mkdir -p build/bench
     build/bin/autodrone-bench-planner --out build/bench
@@ -67,6 +100,7 @@ case "$cmd" in
     build/bin/autodrone-bench-memory --out build/bench
     build/bin/autodrone-bench-altitude --csv build/bench/altitude.csv
     build/bin/autodrone-bench-dds --out build/bench
+    bash bench/view_bench.sh build/bin build/bench
     ;;
   *)
     echo "usage: tools/autodrone.sh run|test|bench" >&2

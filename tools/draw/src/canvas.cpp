@@ -155,10 +155,10 @@ Canvas::Canvas(int width, int height, Rgb background) : width_(width), height_(h
     throw std::invalid_argument("canvas size " + std::to_string(width) + " x " + std::to_string(height) + " is outside 1..16384 pixels");
 }
 
-void Canvas::rect(double x, double y, double w, double h, Rgb fill, double opacity) {
+void Canvas::rect(double x, double y, double w, double h, Rgb fill, double opacity, bool crisp) {
   Item it;
   it.kind = Kind::rect;
-  it.x = x, it.y = y, it.w = w, it.h = h, it.fill = fill, it.opacity = opacity;
+  it.x = x, it.y = y, it.w = w, it.h = h, it.fill = fill, it.opacity = opacity, it.crisp = crisp;
   items_.push_back(std::move(it));
 }
 
@@ -213,6 +213,7 @@ std::string Canvas::svg() const {
         os << "<rect x=\"" << num(it.x) << "\" y=\"" << num(it.y) << "\" width=\"" << num(it.w) << "\" height=\"" << num(it.h) << "\" fill=\""
            << hex(it.fill) << '"';
         if (it.opacity < 1) os << " fill-opacity=\"" << num(it.opacity) << '"';
+        if (it.crisp) os << " shape-rendering=\"crispEdges\"";
         os << "/>\n";
         break;
       case Kind::polyline:
@@ -348,7 +349,10 @@ std::vector<std::uint8_t> Canvas::raster() const {
     p.begin();
     switch (it.kind) {
       case Kind::rect:
-        p.box(it.x, it.y, it.x + it.w, it.y + it.h);
+        if (it.crisp)
+          p.box(std::round(it.x), std::round(it.y), std::round(it.x + it.w), std::round(it.y + it.h));
+        else
+          p.box(it.x, it.y, it.x + it.w, it.y + it.h);
         p.blend(it.fill, it.opacity);
         break;
       case Kind::polyline: {

@@ -51,8 +51,10 @@ class Canvas {
   int width() const { return width_; }
   int height() const { return height_; }
 
-  /// A filled axis-aligned rectangle; `opacity` in [0, 1].
-  void rect(double x, double y, double w, double h, Rgb fill, double opacity = 1);
+  /// A filled axis-aligned rectangle; `opacity` in [0, 1]. A `crisp` one has
+  /// its edges on whole pixels (no antialiasing), so rectangles that tile an
+  /// area, such as map cells, leave no seams between them.
+  void rect(double x, double y, double w, double h, Rgb fill, double opacity = 1, bool crisp = false);
   /// An unfilled rectangle outline.
   void frame(double x, double y, double w, double h, const Stroke& stroke);
   /// A polyline through the points (two or more), round joins and caps.
@@ -94,6 +96,7 @@ class Canvas {
     double size = 0;
     Anchor anchor = Anchor::start;
     bool vertical = false;
+    bool crisp = false;
     int iw = 0, ih = 0;
     std::vector<std::uint8_t> pixels;
   };

@@ -4,6 +4,6 @@ target_link_libraries(autodrone-plan PRIVATE autodrone::planner nlohmann_json::n
 add_library(autodrone_run_render run_render.cpp)
 add_library(autodrone::run_render ALIAS autodrone_run_render)
 target_include_directories(autodrone_run_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(autodrone_run_render PUBLIC autodrone::draw autodrone::sim nlohmann_json::nlohmann_json PRIVATE autodrone_warnings)
+target_link_libraries(autodrone_run_render PUBLIC autodrone::draw autodrone::sim nlohmann_json::nlohmann_json PRIVATE autodrone::mcap autodrone_warnings)
 add_executable(autodrone-render render_main.cpp)
 target_link_libraries(autodrone-render PRIVATE autodrone::run_render CLI11::CLI11 autodrone_warnings)

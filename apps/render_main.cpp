@@ -1,6 +1,6 @@
 // autodrone-render: the picture of a run, as SVG and PNG.
 //   autodrone-render --scenario S.yaml --events E.jsonl [--report R.json] --svg OUT.svg --png OUT.png
-//   autodrone-render RECORDING.jsonl --svg OUT.svg --png OUT.png
+//   autodrone-render RECORDING.jsonl|RECORDING.mcap --svg OUT.svg --png OUT.png
 // Exit 0 when the pictures are written, 2 on a usage error or bad input.
 #include "run_render.hpp"
 
@@ -18,7 +18,7 @@ int main(int argc, char** argv) {
   CLI::App app{"Draw a run: the map, the flown tracks, stops, deliveries, rejections and incidents"};
   std::string recording, scenario_path, events_path, report_path, svg_path, png_path, colour = "drone";
   int size = 1200;
-  app.add_option("recording", recording, "a recording (autodrone-record's JSON lines) instead of --scenario and --events");
+  app.add_option("recording", recording, "a recording (autodrone-record's JSON lines or MCAP) instead of --scenario and --events");
   auto* sc = app.add_option("--scenario", scenario_path, "the run's scenario YAML");
   auto* ev = app.add_option("--events", events_path, "the run's event log (autodrone-server --events)");
   app.add_option("--report", report_path, "the run's report (autodrone-server --report): its figures head the picture");
@@ -42,9 +42,7 @@ int main(int argc, char** argv) {
   try {
     draw::RunPicture picture;
     if (!recording.empty()) {
-      std::ifstream in(recording);
-      if (!in) return usage((recording + ": cannot read").c_str());
-      picture = ar::picture_from_recording(in, recording);
+      picture = ar::picture_from_recording_file(recording);
     } else {
       const autodrone::sim::ScenarioDef def = autodrone::sim::load_scenario(scenario_path);
       std::ifstream in(events_path);

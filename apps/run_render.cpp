@@ -1,8 +1,11 @@
 #include "run_render.hpp"
 
+#include "autodrone/mcap/mcap.hpp"
 #include "autodrone/planner/planner.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <fstream>
 #include <cstdio>
 #include <limits>
 #include <stdexcept>
@@ -167,14 +170,68 @@ draw::RunPicture picture_from_events(const sim::ScenarioDef& scenario, std::istr
   return p;
 }
 
-draw::RunPicture picture_from_recording(std::istream& recording, const std::string& source) {
+namespace {
+
+// Folds the samples of a recording (JSON lines or MCAP) into a picture.
+struct RecordingFolder {
   detail::EventFolder folder;
   draw::RunPicture p;
   bool have_world = false;
   std::map<int, draw::MoverBox> movers;
+
+  static std::pair<double, double> xy(const nlohmann::json& pt) { return {pt.at("x").get<double>(), pt.at("y").get<double>()}; }
+
+  void sample(const std::string& topic, const nlohmann::json& s) {
+    if (topic == "autodrone/world") {
+      draw::MapLayer m;
+      m.width = s.at("width").get<int>(), m.height = s.at("height").get<int>(), m.cell_m = s.at("cell_size_m").get<double>();
+      if (m.width < 1 || m.height < 1 || static_cast<long long>(m.width) * m.height > 400'000'000LL || !(m.cell_m > 0))
+        throw std::runtime_error("the World sample's map size is not usable");
+      m.heights.assign(static_cast<std::size_t>(m.width) * static_cast<std::size_t>(m.height), 0.f);
+      for (const nlohmann::json& r : s.at("blocked")) {
+        const std::size_t start = r.at("start").get<std::size_t>(), len = r.at("length").get<std::size_t>();
+        if (start > m.heights.size() || len > m.heights.size() - start) throw std::runtime_error("a blocked run lies outside the map");
+        std::fill_n(m.heights.begin() + static_cast<std::ptrdiff_t>(start), len, r.at("height_m").get<float>());
+      }
+      p.map = std::move(m);
+      p.title = s.at("scenario").get<std::string>();
+      p.marks.erase(std::remove_if(p.marks.begin(), p.marks.end(), [](const draw::Mark& k) { return k.kind == draw::MarkKind::base; }), p.marks.end());
+      for (const nlohmann::json& b : s.at("bases")) {
+        const auto [x, y] = xy(b.at("position"));
+        p.marks.push_back(base_mark(x, y, b.at("name").get<std::string>()));
+      }
+      have_world = true;
+    } else if (topic == "autodrone/drone_state") {
+      const int id = s.at("id").get<int>();
+      folder.returning[id] = s.at("returning").get<bool>();
+      folder.point(id, s.at("x").get<double>(), s.at("y").get<double>(), s.at("z").get<double>());
+    } else if (topic == "autodrone/event") {
+      const std::string type = s.at("type").get<std::string>();
+      const auto [x, y] = xy(s.at("where"));
+      if (type == "stop_reached" || type == "delivered" || type == "order_rejected" || type == "collision" || type == "separation_lost" ||
+          type == "failure")
+        folder.event(type, -1, x, y, 0);  // marks only: the samples make the tracks
+    } else if (topic == "autodrone/obstacle_state") {
+      const auto [x, y] = xy(s.at("position"));
+      movers[s.at("id").get<int>()] = {x, y, s.at("width_m").get<double>(), s.at("depth_m").get<double>()};
+    }
+  }
+
+  draw::RunPicture finish(const std::string& source) {
+    if (!have_world) throw std::runtime_error(source + ": no World sample (the map): record from before the server starts, or while it runs");
+    for (auto& [id, t] : folder.tracks) p.tracks.push_back(std::move(t));
+    p.marks.insert(p.marks.end(), folder.marks.begin(), folder.marks.end());
+    for (const auto& [id, b] : movers) p.movers.push_back(b);
+    return std::move(p);
+  }
+};
+
+}  // namespace
+
+draw::RunPicture picture_from_recording(std::istream& recording, const std::string& source) {
+  RecordingFolder f;
   std::string line;
   long n = 0;
-  auto xy = [](const nlohmann::json& pt) { return std::pair{pt.at("x").get<double>(), pt.at("y").get<double>()}; };
   while (std::getline(recording, line)) {
     ++n;
     if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
@@ -183,53 +240,36 @@ draw::RunPicture picture_from_recording(std::istream& recording, const std::stri
       if (n == 1 && j.contains("autodrone_recording")) continue;
       if (!j.contains("topic") && j.contains("type") && j.contains("drone"))
         throw std::runtime_error("an event log, not a recording: draw it with --scenario and --events");
-      const std::string topic = j.at("topic").get<std::string>();
-      const nlohmann::json& s = j.at("sample");
-      if (topic == "autodrone/world") {
-        draw::MapLayer m;
-        m.width = s.at("width").get<int>(), m.height = s.at("height").get<int>(), m.cell_m = s.at("cell_size_m").get<double>();
-        if (m.width < 1 || m.height < 1 || static_cast<long long>(m.width) * m.height > 400'000'000LL || !(m.cell_m > 0))
-          throw std::runtime_error("the World sample's map size is not usable");
-        m.heights.assign(static_cast<std::size_t>(m.width) * static_cast<std::size_t>(m.height), 0.f);
-        for (const nlohmann::json& r : s.at("blocked")) {
-          const std::size_t start = r.at("start").get<std::size_t>(), len = r.at("length").get<std::size_t>();
-          if (start > m.heights.size() || len > m.heights.size() - start) throw std::runtime_error("a blocked run lies outside the map");
-          std::fill_n(m.heights.begin() + static_cast<std::ptrdiff_t>(start), len, r.at("height_m").get<float>());
-        }
-        p.map = std::move(m);
-        p.title = s.at("scenario").get<std::string>();
-        p.marks.erase(std::remove_if(p.marks.begin(), p.marks.end(), [](const draw::Mark& k) { return k.kind == draw::MarkKind::base; }),
-                      p.marks.end());
-        for (const nlohmann::json& b : s.at("bases")) {
-          const auto [x, y] = xy(b.at("position"));
-          p.marks.push_back(base_mark(x, y, b.at("name").get<std::string>()));
-        }
-        have_world = true;
-      } else if (topic == "autodrone/drone_state") {
-        const int id = s.at("id").get<int>();
-        folder.returning[id] = s.at("returning").get<bool>();
-        folder.point(id, s.at("x").get<double>(), s.at("y").get<double>(), s.at("z").get<double>());
-      } else if (topic == "autodrone/event") {
-        const std::string type = s.at("type").get<std::string>();
-        const auto [x, y] = xy(s.at("where"));
-        if (type == "stop_reached" || type == "delivered" || type == "order_rejected" || type == "collision" || type == "separation_lost" ||
-            type == "failure")
-          folder.event(type, -1, x, y, 0);  // marks only: the samples make the tracks
-      } else if (topic == "autodrone/obstacle_state") {
-        const auto [x, y] = xy(s.at("position"));
-        movers[s.at("id").get<int>()] = {x, y, s.at("width_m").get<double>(), s.at("depth_m").get<double>()};
-      }
+      f.sample(j.at("topic").get<std::string>(), j.at("sample"));
     } catch (const nlohmann::json::exception& e) {
       throw bad_line(source, n, std::string("not a recorded sample: ") + e.what());
     } catch (const std::runtime_error& e) {
       throw bad_line(source, n, e.what());
     }
   }
-  if (!have_world) throw std::runtime_error(source + ": no World sample (the map): record from before the server starts, or while it runs");
-  for (auto& [id, t] : folder.tracks) p.tracks.push_back(std::move(t));
-  p.marks.insert(p.marks.end(), folder.marks.begin(), folder.marks.end());
-  for (const auto& [id, b] : movers) p.movers.push_back(b);
-  return p;
+  return f.finish(source);
+}
+
+draw::RunPicture picture_from_mcap(const std::string& path) {
+  const mcap::Reader bag(path);
+  RecordingFolder f;
+  for (const mcap::Message& m : bag.messages()) {
+    const mcap::Channel& ch = bag.channel(m.channel_id);
+    if (ch.message_encoding != "json" || ch.topic.rfind("/autodrone/", 0) != 0) continue;  // the ROS 2 topics repeat what these say
+    try {
+      f.sample(ch.topic.substr(1), nlohmann::json::parse(m.data));
+    } catch (const std::exception& e) {
+      throw std::runtime_error(path + ": channel " + ch.topic + ", message " + std::to_string(m.sequence) + ": " + e.what());
+    }
+  }
+  return f.finish(path);
+}
+
+draw::RunPicture picture_from_recording_file(const std::string& path) {
+  if (mcap::looks_like_mcap(path)) return picture_from_mcap(path);
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error(path + ": cannot read");
+  return picture_from_recording(in, path);
 }
 
 }  // namespace autodrone::render

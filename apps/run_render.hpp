@@ -68,4 +68,11 @@ draw::RunPicture picture_from_events(const sim::ScenarioDef& scenario, std::istr
 /// recording with no World sample.
 draw::RunPicture picture_from_recording(std::istream& recording, const std::string& source);
 
+/// The same from an MCAP recording (autodrone-record FILE.mcap): its
+/// /autodrone/... channels. Throws autodrone::mcap::Error for a damaged file.
+draw::RunPicture picture_from_mcap(const std::string& path);
+
+/// A recording file in either format, told apart by its first bytes.
+draw::RunPicture picture_from_recording_file(const std::string& path);
+
 }  // namespace autodrone::render

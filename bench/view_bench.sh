@@ -24,7 +24,7 @@ for n in ${COUNTS[@]}; do
   url=""
   for _ in $(seq 100); do url=$(grep -o 'http://127.0.0.1:[0-9]*/' "$OUT/view-$n-view.out" || true); [ -n "$url" ] && break; sleep 0.1; done
   [ -n "$url" ] || { echo "autodrone-view did not start" >&2; exit 1; }
-  line=$(node "$HERE/tests/browser/view_bench.mjs" "$url" "$OUT/view-$n.png")
+  line=$(node "$HERE/tests/js/view_bench.mjs" "$url" "$OUT/view-$n.png")
   kill "$VIEW"; wait "$VIEW" 2>/dev/null || true
   sent=$(sed -nE 's/.* ([0-9]+) frames sent \(([0-9]+) dropped.*/\1,\2/p' "$OUT/view-$n-view.out")
   echo "$n,$line,${sent:-,}" >>"$OUT/view.csv"

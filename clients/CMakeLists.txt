@@ -3,6 +3,9 @@ foreach(client echo order ctl record replay top)
   add_executable(autodrone-${client} ${client}.cpp)
   target_link_libraries(autodrone-${client} PRIVATE autodrone::idl CLI11::CLI11 autodrone_warnings)
 endforeach()
+# Recordings in MCAP as well as JSON lines.
+target_link_libraries(autodrone-record PRIVATE autodrone::mcap)
+target_link_libraries(autodrone-replay PRIVATE autodrone::mcap)
 
 # The live view: a client like the others, plus Boost.Beast for its page and
 # WebSocket on 127.0.0.1; the page's files are compiled in.

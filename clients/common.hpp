@@ -6,6 +6,8 @@
 #include "autodrone/dds/dds.hpp"
 #include "autodrone/dds/topics.hpp"
 
+#include <dds/ddsi/ddsi_serdata.h>
+
 #include <CLI/CLI.hpp>
 
 #include <unistd.h>
@@ -87,6 +89,26 @@ class AnyReader {
       for (dds_return_t i = 0; i < n; ++i)
         if (infos[i].valid_data) { ++valid; f(topic_.info().to_json(samples[i]), infos[i]); }
       if (n > 0) dds::check(dds_return_loan(reader_.get(), samples, n), "dds_return_loan");
+      if (n < 32) return valid;
+    }
+  }
+  /// Calls f(serialized bytes, info) for each valid sample taken, as DDS
+  /// carries it (the 4-byte CDR header first); returns the count.
+  int take_serialized(const std::function<void(const std::string&, const dds_sample_info_t&)>& f) {
+    int valid = 0;
+    for (;;) {
+      struct ddsi_serdata* samples[32] = {};
+      dds_sample_info_t infos[32];
+      const dds_return_t n = dds::check(dds_takecdr(reader_.get(), samples, 32, infos, 0), "dds_takecdr");
+      for (dds_return_t i = 0; i < n; ++i) {
+        if (infos[i].valid_data) {
+          std::string bytes(ddsi_serdata_size(samples[i]), '\0');
+          ddsi_serdata_to_ser(samples[i], 0, bytes.size(), bytes.data());
+          ++valid;
+          f(bytes, infos[i]);
+        }
+        ddsi_serdata_unref(samples[i]);
+      }
       if (n < 32) return valid;
     }
   }

@@ -1,9 +1,12 @@
-// autodrone-replay FILE: publishes a recording of autodrone-record with the
-// topics, types, QoS and timing of the live server, so subscribers cannot
-// tell the difference. Clients' requests in the recording are not replayed
+// autodrone-replay FILE: publishes a recording of autodrone-record (JSON
+// lines or MCAP, told apart by the file's first bytes) with the topics,
+// types, QoS and timing of the live server, so subscribers cannot tell the
+// difference. Clients' requests in the recording are not replayed
 // (they would reach a live server) unless --requests is given.
 // Exit 0 when done, 1 on a DDS failure, 2 on a usage error or a bad file.
 #include "common.hpp"
+
+#include "autodrone/mcap/mcap.hpp"
 
 #include <algorithm>
 #include <fstream>
@@ -18,6 +21,43 @@ struct Entry {
   const autodrone::dds::TopicInfo* topic;
   nlohmann::json sample;
 };
+
+// An MCAP recording's messages as entries: /map -> rt/map, /autodrone/x -> autodrone/x.
+// JSON messages are checked as JSON lines are; CDR ones decoded by the topic's CDR reader.
+// Returns an error text, or "" when every message was read.
+std::string read_mcap(const std::string& file, bool requests, std::vector<Entry>& entries) {
+  namespace dds = autodrone::dds;
+  const autodrone::mcap::Reader bag(file);
+  std::uint64_t first = 0;
+  bool any = false;
+  for (const autodrone::mcap::Message& m : bag.messages()) {
+    const autodrone::mcap::Channel& ch = bag.channel(m.channel_id);
+    const std::string name = ch.topic.rfind("/autodrone/", 0) == 0 ? ch.topic.substr(1) : "rt" + ch.topic;
+    const dds::TopicInfo* t = dds::find_topic(name);
+    if (!t) return "channel " + ch.topic + ": not an AutoDrone topic";
+    if (t->from_clients && !requests) continue;
+    if (!any) first = m.log_time, any = true;
+    nlohmann::json sample;
+    void* probe = dds_alloc(t->descriptor->m_size);
+    try {
+      if (ch.message_encoding == "json") {
+        sample = nlohmann::json::parse(m.data);
+        t->from_json(sample, probe);
+      } else if (ch.message_encoding == "cdr" && t->from_cdr) {
+        t->from_cdr(m.data, probe);
+        sample = t->to_json(probe);
+      } else {
+        throw std::runtime_error("message encoding \"" + ch.message_encoding + "\" is not one this replayer reads");
+      }
+    } catch (const std::exception& e) {
+      dds_sample_free(probe, t->descriptor, DDS_FREE_ALL);
+      return "channel " + ch.topic + ", message " + std::to_string(m.sequence) + ": " + e.what();
+    }
+    dds_sample_free(probe, t->descriptor, DDS_FREE_ALL);
+    entries.push_back({static_cast<double>(m.log_time - std::min(first, m.log_time)) / 1e9, t, std::move(sample)});
+  }
+  return "";
+}
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -27,7 +67,7 @@ int main(int argc, char** argv) {
   double speed = 1, wait = 2;
   int domain = 0;
   bool requests = false;
-  app.add_option("file", file, "recording (JSON lines)")->required();
+  app.add_option("file", file, "recording (JSON lines or MCAP)")->required();
   app.add_option("--speed", speed, "replay speed factor")->check(CLI::Range(1e-3, 1e6));
   app.add_option("--wait", wait, "seconds to wait for subscribers to match before publishing")->check(CLI::NonNegativeNumber);
   app.add_option("--domain", domain, "DDS domain id")->check(CLI::Range(0, 232));
@@ -40,8 +80,20 @@ int main(int argc, char** argv) {
     return kUsage;
   }
   std::vector<Entry> entries;
+  const bool is_mcap = autodrone::mcap::looks_like_mcap(file);
+  if (is_mcap) {
+    try {
+      if (const std::string why = read_mcap(file, requests, entries); !why.empty()) {
+        std::fprintf(stderr, "autodrone-replay: %s: %s\n", file.c_str(), why.c_str());
+        return kUsage;
+      }
+    } catch (const autodrone::mcap::Error& e) {
+      std::fprintf(stderr, "autodrone-replay: %s\n", e.what());
+      return kUsage;
+    }
+  }
   std::string line;
-  for (int n = 1; std::getline(in, line); ++n) {
+  for (int n = 1; !is_mcap && std::getline(in, line); ++n) {
     auto bad = [&](const std::string& why) {
       std::fprintf(stderr, "autodrone-replay: %s:%d: %s\n", file.c_str(), n, why.c_str());
       return kUsage;

@@ -152,8 +152,13 @@ target_link_libraries(view_tests PRIVATE autodrone_view_web GTest::gtest_main au
 gtest_discover_tests(view_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS small)
 
 # The live view in a real browser (Debian's chromium, playwright-core from
-# tests/browser/package-lock.json); screenshots land in build/<preset>/tests/browser-view.
-add_test(NAME browser.view COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/browser/view_test.sh $<TARGET_FILE_DIR:autodrone-server> 90
+# tests/js/package-lock.json); screenshots land in build/<preset>/tests/browser-view.
+add_test(NAME browser.view COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/js/view_test.sh $<TARGET_FILE_DIR:autodrone-server> 90
          ${CMAKE_CURRENT_BINARY_DIR}/browser-view)
 set_tests_properties(browser.view PROPERTIES LABELS browser TIMEOUT 300 RUN_SERIAL ON
                      ENVIRONMENT "CYCLONEDDS_URI=file://${PROJECT_SOURCE_DIR}/idl/cyclonedds.xml")
+
+# idl: the MCAP writer and reader (Foxglove's own readers check them too, in dds.record_replay).
+add_executable(idl_tests idl/mcap_test.cpp)
+target_link_libraries(idl_tests PRIVATE autodrone::mcap GTest::gtest_main autodrone_warnings)
+gtest_discover_tests(idl_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS small)

@@ -34,8 +34,8 @@ install_browser_tests() {
     [ "$(id -u)" -eq 0 ] || sudo="sudo"
     DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends npm
   fi
-  echo "== npm ci (tests/browser: playwright-core, as locked)"
-  (cd tests/browser && npm ci --no-audit --no-fund --loglevel=error)
+  echo "== npm ci (tests/js: playwright-core, as locked)"
+  (cd tests/js && npm ci --no-audit --no-fund --loglevel=error)
 }
 
 build() {

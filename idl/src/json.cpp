@@ -2,7 +2,9 @@
 // list drives printing (echo, record) and parsing (replay), so they agree.
 #include "autodrone/dds/topics.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <stdexcept>
 #include <string>
@@ -181,6 +183,109 @@ struct Parser {
   }
 };
 
+// JSON Schema of what Printer makes, from the same field lists.
+struct SchemaMaker {
+  json properties = json::object();
+  json required = json::array();
+  template <class F>
+  void operator()(const char* name, F&) {
+    properties[name] = of<F>();
+    required.push_back(name);
+  }
+  template <class F>
+  void operator()(const char* name, F&, Added) { properties[name] = of<F>(); }  // absent in older recordings
+
+  template <class F>
+  static json of() {
+    if constexpr (std::is_same_v<F, char*>) return {{"type", "string"}};
+    else if constexpr (std::is_same_v<F, bool>) return {{"type", "boolean"}};
+    else if constexpr (std::is_same_v<F, autodrone_msg_Phase>) return {{"type", "string"}, {"enum", kPhaseNames}};
+    else if constexpr (std::is_floating_point_v<F>) return {{"type", json::array({"number", "null"})}};  // null: not finite
+    else if constexpr (std::is_integral_v<F>) return {{"type", "integer"}};
+    else if constexpr (std::is_array_v<F>)
+      return {{"type", "array"}, {"items", of<std::remove_extent_t<F>>()}, {"minItems", std::extent_v<F>}, {"maxItems", std::extent_v<F>}};
+    else if constexpr (Sequence<F>) return {{"type", "array"}, {"items", of<std::remove_pointer_t<decltype(F{}._buffer)>>()}};
+    else {
+      SchemaMaker m;
+      F probe{};
+      fields(m, probe);
+      return {{"type", "object"}, {"properties", std::move(m.properties)}, {"required", std::move(m.required)}};
+    }
+  }
+};
+
+// Plain CDR (XCDR1, little-endian) of the ROS 2 types, all @final: fields in
+// order, each primitive aligned to its size (at most 8) from the end of the
+// 4-byte encapsulation header, strings as a length with the NUL counted,
+// sequences as a count and their elements.
+struct CdrParser {
+  const char* base;
+  const char* at;
+  const char* end;
+  [[noreturn]] void fail(const std::string& why) const { throw std::runtime_error("CDR at byte " + std::to_string(4 + (at - base)) + ": " + why); }
+  void need(std::size_t n) const {
+    if (static_cast<std::size_t>(end - at) < n) fail("truncated");
+  }
+  template <class P>
+  P prim() {
+    const std::size_t a = std::min<std::size_t>(sizeof(P), 8), pad = (a - static_cast<std::size_t>(at - base) % a) % a;
+    need(pad + sizeof(P));
+    at += pad;
+    P v;
+    std::memcpy(&v, at, sizeof(P));
+    at += sizeof(P);
+    return v;
+  }
+  template <class F>
+  void operator()(const char*, F& f) { read(f); }
+  template <class F>
+  void operator()(const char*, F& f, Added) { read(f); }
+  template <class F>
+  void read(F& f) {
+    if constexpr (std::is_same_v<F, char*>) {
+      const auto n = prim<std::uint32_t>();
+      if (n == 0) fail("a string without its NUL");
+      need(n);
+      if (at[n - 1] != '\0') fail("a string not ended by NUL");
+      f = dds_string_dup(at);
+      at += n;
+    } else if constexpr (std::is_same_v<F, bool>) {
+      f = prim<std::uint8_t>() != 0;
+    } else if constexpr (std::is_arithmetic_v<F>) {
+      f = prim<F>();
+    } else if constexpr (std::is_enum_v<F>) {
+      f = static_cast<F>(prim<std::uint32_t>());
+    } else if constexpr (std::is_array_v<F>) {
+      for (auto& e : f) read(e);
+    } else if constexpr (Sequence<F>) {
+      using E = std::remove_pointer_t<decltype(f._buffer)>;
+      const auto n = prim<std::uint32_t>();
+      if (n > static_cast<std::size_t>(end - at)) fail("a sequence longer than the sample");  // each element takes a byte at least
+      f._buffer = n ? static_cast<E*>(dds_alloc(n * sizeof(E))) : nullptr;
+      f._maximum = f._length = n;
+      f._release = true;
+      for (std::uint32_t i = 0; i < n; ++i) read(f._buffer[i]);
+    } else {
+      fields(*this, f);
+    }
+  }
+};
+
+template <class T>
+void erased_from_cdr(std::string_view bytes, void* s) {
+  if (bytes.size() < 4) throw std::runtime_error("CDR: shorter than its 4-byte header");
+  if (bytes[0] != 0 || bytes[1] != 1) throw std::runtime_error("CDR: not little-endian plain CDR (encapsulation " + std::to_string(bytes[0]) + "," + std::to_string(bytes[1]) + ")");
+  CdrParser p{bytes.data() + 4, bytes.data() + 4, bytes.data() + bytes.size()};
+  p.read(*static_cast<T*>(s));
+}
+
+template <class T>
+json erased_schema() {
+  json s = SchemaMaker::of<T>();
+  s["$schema"] = "https://json-schema.org/draft/2020-12/schema";
+  return s;
+}
+
 template <class T>
 json erased_to_json(const void* s) {
   return to_json(*static_cast<const T*>(s));
@@ -190,22 +295,23 @@ void erased_from_json(const json& j, void* s) {
   from_json(j, *static_cast<T*>(s));
 }
 
-#define TOPIC(name, short_name, T, profile, depth, from_clients) \
-  TopicInfo{name, short_name, &T##_desc, Profile::profile, depth, from_clients, &erased_to_json<T>, &erased_from_json<T>}
+#define TOPIC(name, short_name, T, profile, depth, from_clients, ros2_type)                                                      \
+  TopicInfo{name, short_name, &T##_desc, Profile::profile, depth, from_clients, &erased_to_json<T>, &erased_from_json<T>, &erased_schema<T>, \
+            ros2_type, std::string_view(ros2_type).empty() ? nullptr : &erased_from_cdr<T>}
 
 const TopicInfo kTopics[] = {
-    TOPIC(kWorldTopic, "world", autodrone_msg_World, latched, 1, false),
-    TOPIC(kDroneStateTopic, "drone_state", autodrone_msg_DroneState, sensor_data, 1, false),
-    TOPIC(kObstacleStateTopic, "obstacle_state", autodrone_msg_ObstacleState, sensor_data, 1, false),
-    TOPIC(kPlanTopic, "plan", autodrone_msg_Plan, latched, 1, false),
-    TOPIC(kEventTopic, "event", autodrone_msg_Event, reliable_keep_all, kEventHistory, false),
-    TOPIC(kStatusTopic, "status", autodrone_msg_Status, latched, 1, false),
-    TOPIC(kReplyTopic, "reply", autodrone_msg_Reply, reliable_keep_all, 4096, false),
-    TOPIC(kMapTopic, "map", nav_msgs_msg_dds__OccupancyGrid_, latched, 1, false),
-    TOPIC(kPosesTopic, "drones/poses", geometry_msgs_msg_dds__PoseArray_, sensor_data, 1, false),
-    TOPIC(kClockTopic, "clock", rosgraph_msgs_msg_dds__Clock_, sensor_data, 1, false),
-    TOPIC(kOrderRequestTopic, "order_request", autodrone_msg_OrderRequest, reliable_keep_all, 4096, true),
-    TOPIC(kCommandRequestTopic, "command_request", autodrone_msg_CommandRequest, reliable_keep_all, 4096, true),
+    TOPIC(kWorldTopic, "world", autodrone_msg_World, latched, 1, false, ""),
+    TOPIC(kDroneStateTopic, "drone_state", autodrone_msg_DroneState, sensor_data, 1, false, ""),
+    TOPIC(kObstacleStateTopic, "obstacle_state", autodrone_msg_ObstacleState, sensor_data, 1, false, ""),
+    TOPIC(kPlanTopic, "plan", autodrone_msg_Plan, latched, 1, false, ""),
+    TOPIC(kEventTopic, "event", autodrone_msg_Event, reliable_keep_all, kEventHistory, false, ""),
+    TOPIC(kStatusTopic, "status", autodrone_msg_Status, latched, 1, false, ""),
+    TOPIC(kReplyTopic, "reply", autodrone_msg_Reply, reliable_keep_all, 4096, false, ""),
+    TOPIC(kMapTopic, "map", nav_msgs_msg_dds__OccupancyGrid_, latched, 1, false, "nav_msgs/msg/OccupancyGrid"),
+    TOPIC(kPosesTopic, "drones/poses", geometry_msgs_msg_dds__PoseArray_, sensor_data, 1, false, "geometry_msgs/msg/PoseArray"),
+    TOPIC(kClockTopic, "clock", rosgraph_msgs_msg_dds__Clock_, sensor_data, 1, false, "rosgraph_msgs/msg/Clock"),
+    TOPIC(kOrderRequestTopic, "order_request", autodrone_msg_OrderRequest, reliable_keep_all, 4096, true, ""),
+    TOPIC(kCommandRequestTopic, "command_request", autodrone_msg_CommandRequest, reliable_keep_all, 4096, true, ""),
 };
 #undef TOPIC
 

@@ -31,7 +31,21 @@ struct TopicInfo {
   /// Fills a zeroed sample from JSON (throws std::runtime_error naming the
   /// field); free with dds_sample_free(sample, descriptor, DDS_FREE_CONTENTS).
   void (*from_json)(const nlohmann::json& j, void* sample);
+  /// A JSON Schema (draft 2020-12) of the JSON that to_json makes, from the same field list.
+  nlohmann::json (*json_schema)();
+  /// For the ROS 2 topics, the ROS type ("nav_msgs/msg/OccupancyGrid"); empty for AutoDrone's own.
+  std::string_view ros2_type;
+  /// For the ROS 2 topics: fills a zeroed sample from its serialized form as
+  /// DDS and rosbag2 hold it (the 4-byte CDR header, then little-endian
+  /// XCDR1 of the @final type); throws std::runtime_error naming the offset.
+  /// nullptr for AutoDrone's own topics. Free as after from_json.
+  void (*from_cdr)(std::string_view bytes, void* sample);
 };
+
+/// A ROS 2 type's full message definition as rosbag2 stores it in MCAP
+/// (encoding "ros2msg"): the type's .msg text, then each type it uses after a
+/// line of 80 '=' and "MSG: package/Type". Empty for a type it does not know.
+std::string ros2_msg_definition(std::string_view ros2_type);
 
 /// All topics, in a fixed order.
 std::span<const TopicInfo> topics();

@@ -11,7 +11,7 @@ fail() { echo "FAIL: $*" >&2; exit 1; }
 # What it needs, said plainly: CI fails rather than skips.
 [ -x /usr/bin/chromium ] || fail "/usr/bin/chromium is missing: install Debian's chromium (tools/autodrone.sh test does)"
 command -v node >/dev/null || fail "node is missing: install Debian's nodejs (tools/autodrone.sh test does)"
-[ -d "$HERE/node_modules/playwright-core" ] || fail "playwright-core is missing: run npm ci in tests/browser (tools/autodrone.sh test does)"
+[ -d "$HERE/node_modules/playwright-core" ] || fail "playwright-core is missing: run npm ci in tests/js (tools/autodrone.sh test does)"
 
 PIDS=()
 cleanup() { for p in "${PIDS[@]}"; do kill "$p" 2>/dev/null || true; done; wait 2>/dev/null || true; }

@@ -72,6 +72,9 @@ try {
       await page.waitForTimeout(500);
       const text = await page.textContent('#follow-state');
       check(followed !== null && /battery/.test(text), `a click on a drone follows it and shows its state (drone ${followed && followed.follow})`);
+      await page.mouse.move(target.at[0] + 1, target.at[1] + 1);
+      const tip = await page.textContent('#tip');
+      check(/m up/.test(tip) && /battery \d+ %/.test(tip), `hovering a drone shows its altitude and battery ("${tip}")`);
       await page.screenshot({ path: `${work}/view-follow.png` });
     } else {
       check(false, 'a cruising drone to click on');

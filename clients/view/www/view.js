@@ -237,6 +237,16 @@ function drawDrones(f, T) {
     ctx.fillStyle = PHASE_COLOURS[phase];
     ctx.fill();
   }
+  // Altitude and battery beside each flying drone when there is room for them.
+  if (f.n <= 300 || T.s > 3) {
+    ctx.fillStyle = '#333';
+    ctx.font = '10px sans-serif';
+    for (let i = 0; i < f.n; ++i) {
+      if (f.phase[i] < 2) continue;
+      const [x, y] = T.toPx(f.x[i], f.y[i]);
+      ctx.fillText(`${Math.round(f.z[i])} m · ${Math.round(f.battery[i] / 2.55)} %`, x + 8, y + 12);
+    }
+  }
   const k = state.follow === null ? -1 : f.id.indexOf(state.follow);
   if (k >= 0) {
     const [x, y] = T.toPx(f.x[k], f.y[k]);
@@ -343,6 +353,19 @@ window.addEventListener('mousemove', (e) => {
     state.view.panX = drag.panX + dx * dpr; state.view.panY = drag.panY + dy * dpr; state.dirty = true;
   }
 });
+// Hovering a drone shows what the frame says of it.
+canvas.addEventListener('mousemove', (e) => {
+  const tip = $('tip');
+  const i = state.world && state.frame ? droneAt(e) : -1;
+  if (i < 0) { tip.hidden = true; return; }
+  const f = state.frame;
+  tip.hidden = false;
+  tip.style.left = `${e.offsetX + 14}px`;
+  tip.style.top = `${e.offsetY + 10}px`;
+  tip.textContent = `drone ${f.id[i]}: ${PHASES[f.phase[i]].replace('_', ' ')}${f.flags[i] & 1 ? ', returning' : ''}; ` +
+    `${f.z[i].toFixed(0)} m up, ${f.groundSpeed[i].toFixed(1)} m/s, heading ${f.heading[i].toFixed(0)}°, battery ${Math.round(f.battery[i] / 2.55)} %`;
+});
+canvas.addEventListener('mouseleave', () => { $('tip').hidden = true; });
 window.addEventListener('mouseup', (e) => {
   const d = drag; drag = null;
   if (!d || d.moved || !state.world || e.target !== canvas) return;
@@ -360,21 +383,27 @@ canvas.addEventListener('wheel', (e) => {
   state.dirty = true;
 }, { passive: false });
 
+// The flying drone under the mouse (within 10 px), or -1.
+function droneAt(e) {
+  const r = canvas.getBoundingClientRect(), dpr = window.devicePixelRatio || 1;
+  const px = (e.clientX - r.left) * dpr, py = (e.clientY - r.top) * dpr;
+  const T = transform(), f = state.frame;
+  let best = -1, bestD = 10 * dpr;
+  for (let i = 0; f && i < f.n; ++i) {
+    if (f.phase[i] === 0 || f.phase[i] === 1) continue;
+    const [x, y] = T.toPx(f.x[i], f.y[i]);
+    const d = Math.hypot(x - px, y - py);
+    if (d < bestD) { bestD = d; best = i; }
+  }
+  return best;
+}
+
 function click(e) {
   const r = canvas.getBoundingClientRect(), dpr = window.devicePixelRatio || 1;
   const px = (e.clientX - r.left) * dpr, py = (e.clientY - r.top) * dpr;
   const T = transform();
-  const f = state.frame;
-  if (f) {
-    let best = -1, bestD = 10 * dpr;
-    for (let i = 0; i < f.n; ++i) {
-      if (f.phase[i] === 0 || f.phase[i] === 1) continue;
-      const [x, y] = T.toPx(f.x[i], f.y[i]);
-      const d = Math.hypot(x - px, y - py);
-      if (d < bestD) { bestD = d; best = i; }
-    }
-    if (best >= 0) { follow(f.id[best]); return; }
-  }
+  const hit = droneAt(e);
+  if (hit >= 0) { follow(state.frame.id[hit]); return; }
   const [x, y] = T.toWorld(px, py);
   const payload = parseFloat($('payload').value);
   state.reply = null;

@@ -1,7 +1,7 @@
 #pragma once
 // Fills a draw::RunPicture from what a run leaves: the world as it runs (the
 // server's --render), an event log beside its scenario, or a recording of the
-// DDS topics (autodrone-render). See docs/pictures.md for what each source
+// DDS topics (autodrone-render). See docs/watching.md for what each source
 // knows: the world and a recording give the flown legs; an event log gives the
 // drones' positions at their events, and legs are redrawn on the static map.
 #include "autodrone/draw/run_picture.hpp"

@@ -64,11 +64,11 @@ case "$cmd" in
     fi
     url=$(grep -o 'http://127.0.0.1:[0-9]*/' build/out/view.out || echo "(the view did not start: see build/out/view.out)")
     speed=${AUTODRONE_SPEED:-50}
-    echo "== the default scenario, streamed over DDS on loopback (domain 0): scenarios/delivery/city.yaml at ${speed}x real time"
+    pace=(--speed "$speed") pace_text="at ${speed}x real time"
+    [ "$speed" = 0 ] && pace=(--fast) pace_text="as fast as it goes"
+    echo "== the default scenario, streamed over DDS on loopback (domain 0): scenarios/delivery/city.yaml, $pace_text"
     echo "   watch it live: open $url in a browser (click the map to order a delivery; pause, step and speed in the panel)"
     echo "   (AUTODRONE_SPEED=0 runs it as fast as it goes; report, events and a picture of the run land in build/out/)"
-    pace=(--speed "$speed")
-    [ "$speed" = 0 ] && pace=(--fast)
     build/bin/autodrone-server --scenario scenarios/delivery/city.yaml "${pace[@]}" --until-done \
       --report build/out/city.report.json --events build/out/city.events.jsonl --render build/out/city.svg --render build/out/city.png
     echo "== the run as a picture: build/out/city.svg and build/out/city.png"

@@ -1,6 +1,7 @@
 // autodrone-plan: one shortest obstacle-free path, or every query of a MovingAI
 // .scen file on one build of the map. Errors go to stderr with exit code 2.
 #include "autodrone/planner/planner.hpp"
+#include "autodrone/planner/scen.hpp"
 #include "autodrone/planner/svg.hpp"
 
 #include <CLI/CLI.hpp>
@@ -68,38 +69,18 @@ double percentile(std::vector<double> v, double q) {
   return v[static_cast<std::size_t>(std::min(last, std::floor(q * last + 0.5)))];
 }
 
-int run_scen(ap::Planner& planner, const std::string& scen_path, bool json_out) {
-  std::ifstream in(scen_path);
-  if (!in) throw ap::MapError(scen_path + ": cannot open");
-  std::string line;
-  int lineno = 0;
+int run_scen(ap::Planner& planner, const std::string& scen_path, bool json_out, double warm_up_us) {
+  const std::vector<ap::ScenQuery> scen = ap::load_scen(scen_path);
   const ap::Grid& g = planner.grid();
+  ap::check_scen_matches(scen, g, scen_path);
   const double p = g.cell_size();
   std::vector<double> times;
   std::size_t found = 0, unreachable = 0, invalid = 0, longer = 0, queries = 0;
   double worst_excess = 0;
-  while (std::getline(in, line)) {
-    ++lineno;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    if (line.empty()) continue;
-    if (lineno == 1 && line.rfind("version", 0) == 0) continue;
-    std::vector<std::string> f;
-    std::stringstream ls(line);
-    for (std::string part; std::getline(ls, part, '\t');) f.push_back(part);
-    if (f.size() < 9) throw ap::MapError(scen_path + ":" + std::to_string(lineno) + ": expected 9 tab-separated fields, got " + std::to_string(f.size()));
-    int w = 0, h = 0, sx = 0, sy = 0, gx = 0, gy = 0;
-    double ref = 0;
-    try {
-      w = std::stoi(f[2]); h = std::stoi(f[3]); sx = std::stoi(f[4]); sy = std::stoi(f[5]); gx = std::stoi(f[6]); gy = std::stoi(f[7]);
-      ref = std::stod(f[8]);
-    } catch (const std::exception&) {
-      throw ap::MapError(scen_path + ":" + std::to_string(lineno) + ": malformed number");
-    }
-    if (w != g.width() || h != g.height())
-      throw ap::MapError(scen_path + ":" + std::to_string(lineno) + ": query is for a " + std::to_string(w) + "x" + std::to_string(h) +
-                         " map, the map is " + std::to_string(g.width()) + "x" + std::to_string(g.height()));
-    // Cell centres in the bottom-origin frame (the .scen's y counts from the top).
-    const ap::Vec2 from((sx + 0.5) * p, (h - 1 - sy + 0.5) * p), to((gx + 0.5) * p, (h - 1 - gy + 0.5) * p);
+  for (const ap::ScenQuery& q : scen) {
+    const int lineno = q.line;
+    const double ref = q.optimal;
+    const auto [from, to] = ap::scen_endpoints(q, p);
     ap::PlanResult r = planner.plan(from, to);
     ++queries;
     times.push_back(r.query_us);
@@ -122,6 +103,7 @@ int run_scen(ap::Planner& planner, const std::string& scen_path, bool json_out) 
                   {"longer_than_reference", longer}, {"worst_excess_m", worst_excess}, {"build_us", planner.build_us()},
                   {"query_us_median", percentile(times, 0.5)}, {"query_us_p95", percentile(times, 0.95)},
                   {"query_us_max", percentile(times, 1.0)}, {"method", ap::to_string(planner.def().method)}};
+  if (warm_up_us >= 0) s["summary"]["warm_up_us"] = warm_up_us;
   std::cout << s.dump() << std::endl;
   return longer == 0 ? 0 : 1;
 }
@@ -142,7 +124,9 @@ int main(int argc, char** argv) {
   app.add_flag("--no-squeeze", no_squeeze, "forbid passing where obstacles touch only at a corner");
   app.add_flag("--json", json_out, "print JSON");
   app.add_option("--svg", svg_path, "draw the map and path to this SVG file");
-  app.add_option("--scen", scen_path, "run every query of a MovingAI .scen file");
+  app.add_option("--scen", scen_path, "run every query of a MovingAI .scen file (either form)");
+  bool warm = false;
+  app.add_flag("--warm-up", warm, "warm the planner up before querying (Planner::warm_up: every corner's tangent edges); its time is printed");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -157,7 +141,8 @@ int main(int argc, char** argv) {
     def.allow_squeeze = !no_squeeze;
     def.clearance_m = clearance;
     ap::Planner planner(grid, def);
-    if (!scen_path.empty()) return run_scen(planner, scen_path, json_out);
+    const double warm_up_us = warm ? planner.warm_up() : -1;
+    if (!scen_path.empty()) return run_scen(planner, scen_path, json_out, warm_up_us);
     const ap::Vec2 from = parse_point(from_s, "--from"), to = parse_point(to_s, "--to");
     const ap::PlanResult r = planner.plan(from, to);
     if (!svg_path.empty()) {
@@ -171,7 +156,9 @@ int main(int argc, char** argv) {
       out << ap::render_svg(planner.grid(), {{r.waypoints}}, sd);
     }
     if (json_out) {
-      std::cout << result_json(r).dump() << std::endl;
+      json j = result_json(r);
+      if (warm_up_us >= 0) j["warm_up_us"] = warm_up_us;
+      std::cout << j.dump() << std::endl;
     } else {
       std::printf("status: %s\n", ap::to_string(r.status));
       if (!r.reason.empty()) std::printf("reason: %s\n", r.reason.c_str());
@@ -183,7 +170,9 @@ int main(int argc, char** argv) {
           std::printf("\n");
         }
       }
-      std::printf("vertices %zu, edges %zu, expanded %zu, build %.1f us, query %.1f us\n", r.vertices, r.edges, r.expanded, r.build_us, r.query_us);
+      std::printf("vertices %zu, edges %zu, expanded %zu, build %.1f us, query %.1f us", r.vertices, r.edges, r.expanded, r.build_us, r.query_us);
+      if (warm_up_us >= 0) std::printf(", warm-up %.1f us", warm_up_us);
+      std::printf("\n");
     }
     if (r.status == ap::Status::invalid_endpoint) {
       std::cerr << "autodrone-plan: " << r.reason << "\n";

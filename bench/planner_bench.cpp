@@ -8,6 +8,7 @@
 //  update a 3x3 obstacle moving one cell on 1024 x 1024: update vs rebuild
 #include "autodrone/draw/plot.hpp"
 #include "autodrone/planner/planner.hpp"
+#include "autodrone/planner/scen.hpp"
 
 #include <CLI/CLI.hpp>
 
@@ -123,6 +124,46 @@ QueryFigures measure_queries(const ap::Grid& grid, const std::vector<std::pair<a
   return f;
 }
 
+// --map FILE [--scen FILE]: the figures of the maps section on a user's map:
+// its .scen queries, or 200 seeded random pairs of free cell centres.
+int run_user_map(const std::string& map_path, const std::string& scen_path, const std::string& out_dir) {
+  try {
+    const ap::Grid grid = ap::Grid::from_movingai(map_path);
+    std::vector<std::pair<ap::Vec2, ap::Vec2>> qs;
+    if (!scen_path.empty()) {
+      const std::vector<ap::ScenQuery> scen = ap::load_scen(scen_path);
+      ap::check_scen_matches(scen, grid, scen_path);
+      for (const ap::ScenQuery& q : scen) qs.push_back(ap::scen_endpoints(q, grid.cell_size()));
+    } else {
+      std::vector<ap::Vec2> free;
+      for (int y = 0; y < grid.height(); ++y)
+        for (int x = 0; x < grid.width(); ++x)
+          if (!grid.blocked(x, y)) free.emplace_back(x + 0.5, y + 0.5);
+      if (free.size() < 2) throw ap::MapError(map_path + ": fewer than two free cells");
+      std::mt19937_64 rng(7);
+      std::uniform_int_distribution<std::size_t> pick(0, free.size() - 1);
+      for (int k = 0; k < 200; ++k) qs.push_back({free[pick(rng)], free[pick(rng)]});
+    }
+    if (qs.empty()) throw ap::MapError(scen_path + ": no queries");
+    const long rss0 = peak_rss_kb();
+    const QueryFigures f = measure_queries(grid, qs);
+    const long rss = peak_rss_kb() - rss0;
+    std::printf("%s (%d x %d, %zu blocked cells), %zu %s queries, fast method:\n", map_path.c_str(), grid.width(), grid.height(),
+                grid.blocked_count(), qs.size(), scen_path.empty() ? "random" : ".scen");
+    std::printf("  build %.1f ms, warm-up %.1f ms, peak memory +%ld MB\n", f.build_us / 1000, f.warm_up_us / 1000, rss / 1024);
+    std::printf("  cold (a new planner, its caches filling): median %.1f us\n", f.cold_median_us);
+    std::printf("  warm (after warm_up): median %.1f us, p95 %.1f us\n", f.median_us, f.p95_us);
+    std::ofstream(out_dir + "/map.csv") << "map,queries,build_us,warm_up_us,query_median_us,query_p95_us,cold_query_median_us,peak_rss_kb\n"
+                                        << map_path << "," << qs.size() << "," << f.build_us << "," << f.warm_up_us << "," << f.median_us << ","
+                                        << f.p95_us << "," << f.cold_median_us << "," << rss << "\n";
+    std::printf("wrote %s/map.csv\n", out_dir.c_str());
+    return 0;
+  } catch (const ap::MapError& e) {
+    std::fprintf(stderr, "autodrone-bench-planner: %s\n", e.what());
+    return 2;
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -135,10 +176,14 @@ int main(int argc, char** argv) {
   app.add_option("--out", out_dir, "directory for CSV and SVG");
   app.add_option("--repeats", repeats, "repeats per point (median)")->check(CLI::PositiveNumber);
   app.add_flag("--quick", quick, "smaller runs (for a smoke test)");
+  std::string user_map, user_scen;
+  app.add_option("--map", user_map, "only this MovingAI map: build, warm-up, memory, cold and warm query medians and p95");
+  app.add_option("--scen", user_scen, "with --map: its .scen queries (either form; default: 200 random pairs of free cells)")->needs(app.get_option("--map"));
   CLI11_PARSE(app, argc, argv);
   if (quick) fig2_maps = std::min(fig2_maps, 3);
   fs::create_directories(out_dir);
   std::setvbuf(stdout, nullptr, _IOLBF, 0);
+  if (!user_map.empty()) return run_user_map(user_map, user_scen, out_dir);
 
   std::ofstream fig(out_dir + "/fig2.csv");
   fig << "experiment,g,obstacles,method,build_us,query_us,total_us,length\n";
@@ -244,18 +289,8 @@ int main(int argc, char** argv) {
                            "random20/random512-20-0.map", "starcraft/CatwalkAlley.map"}) {
     const std::string path = std::string(AUTODRONE_MAPS_DIR) + "/" + name;
     const ap::Grid grid = ap::Grid::from_movingai(path);
-    std::ifstream in(path + ".scen");
-    std::string line;
-    std::getline(in, line);
     std::vector<std::pair<ap::Vec2, ap::Vec2>> qs;
-    while (std::getline(in, line)) {
-      std::stringstream ls(line);
-      std::string b, m;
-      int w, h, sx, sy, gx, gy;
-      ls >> b >> m >> w >> h >> sx >> sy >> gx >> gy;
-      if (!ls) continue;
-      qs.push_back({{sx + 0.5, h - 1 - sy + 0.5}, {gx + 0.5, h - 1 - gy + 0.5}});
-    }
+    for (const ap::ScenQuery& q : ap::load_scen(path + ".scen")) qs.push_back(ap::scen_endpoints(q, grid.cell_size()));
     if (quick && qs.size() > 200) qs.resize(200);
     const QueryFigures f = measure_queries(grid, qs);
     maps << name << "," << qs.size() << "," << f.build_us << "," << f.warm_up_us << "," << f.median_us << "," << f.p95_us << "," << f.cold_median_us << "\n";

@@ -7,6 +7,7 @@ add_library(autodrone_planner
   src/planner.cpp
   src/svg.cpp
   src/plane.cpp
+  src/scen.cpp
 )
 add_library(autodrone::planner ALIAS autodrone_planner)
 target_include_directories(autodrone_planner PUBLIC include PRIVATE src)

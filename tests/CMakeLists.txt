@@ -9,6 +9,7 @@ add_executable(planner_tests
   planner/paper_planner_test.cpp
   planner/svg_test.cpp
   planner/plane_test.cpp
+  planner/scen_test.cpp
 )
 target_include_directories(planner_tests PRIVATE ${PROJECT_SOURCE_DIR}/planner/src)
 target_link_libraries(planner_tests PRIVATE autodrone::planner GTest::gtest_main autodrone_warnings)
@@ -41,6 +42,11 @@ endforeach()
 if(AUTODRONE_BUILD_BENCH)
   add_test(NAME bench.planner_smoke COMMAND autodrone-bench-planner --quick --repeats 1 --out ${CMAKE_CURRENT_BINARY_DIR}/bench-smoke)
   set_tests_properties(bench.planner_smoke PROPERTIES LABELS bench TIMEOUT 600)
+  # The bench on a user's map, with its .scen.
+  add_test(NAME bench.planner_user_map COMMAND autodrone-bench-planner --map ${PROJECT_SOURCE_DIR}/scenarios/maps/dao/arena.map
+           --scen ${PROJECT_SOURCE_DIR}/scenarios/maps/dao/arena.map.scen --out ${CMAKE_CURRENT_BINARY_DIR}/bench-user-map)
+  set_tests_properties(bench.planner_user_map PROPERTIES LABELS bench TIMEOUT 120
+                       PASS_REGULAR_EXPRESSION "160 .scen queries.*warm \\(after warm_up\\): median")
 endif()
 
 # One test file per room of sim/src (MuJoCo style), beside the end-to-end tests through World.

@@ -15,6 +15,13 @@ expect_run(${PLAN} 2 "cannot open" --map ${WORK}/missing.map --from 0,0 --to 1,1
 expect_run(${PLAN} 2 "--from and --to" --map ${WORK}/small.txt)
 expect_run(${PLAN} 0 "\"longer_than_reference\":0" --map ${SRC}/scenarios/maps/dao/arena.map --scen ${SRC}/scenarios/maps/dao/arena.map.scen --json)
 expect_run(${PLAN} 2 "den520d.map.scen:2: query is for a 256x257 map" --map ${SRC}/scenarios/maps/dao/arena.map --scen ${SRC}/scenarios/maps/dao/den520d.map.scen)
+# The older .scen form (Baldur's Gate II's sets): "version 1.0", spaces, blank lines, no final newline.
+file(WRITE ${WORK}/old.scen "version 1.0\n0 maps/dao/arena.map 49 49 1 11 1 12 1\n\n0 maps/dao/arena.map  49 49 1 13 4 12 3.41421\n\n")
+file(APPEND ${WORK}/old.scen "0 maps/dao/arena.map 49 49 1 3 3 1 3.41421")
+expect_run(${PLAN} 0 "\"queries\":3.*\"warm_up_us\"" --map ${SRC}/scenarios/maps/dao/arena.map --scen ${WORK}/old.scen --json --warm-up)
+expect_run(${PLAN} 0 "warm-up [0-9.]+ us" --map ${WORK}/small.txt --from 0,0 --to 6,4 --warm-up)
+file(WRITE ${WORK}/short.scen "version 1\n0\tm.map\t49\t49\t1\t11\n")
+expect_run(${PLAN} 2 "short.scen:2: expected 9 fields" --map ${SRC}/scenarios/maps/dao/arena.map --scen ${WORK}/short.scen)
 file(READ ${WORK}/small.svg svg)
 if(NOT svg MATCHES "<svg" OR NOT svg MATCHES "polyline")
   message(FATAL_ERROR "SVG has no path")

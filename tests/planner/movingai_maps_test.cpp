@@ -4,12 +4,11 @@
 // method agrees with the fast one where it runs in reasonable time. A planner
 // after warm_up() gives the same lengths as one filling its cache as it goes.
 #include "autodrone/planner/planner.hpp"
+#include "autodrone/planner/scen.hpp"
 #include "reference.hpp"
 
 #include <gtest/gtest.h>
 
-#include <fstream>
-#include <sstream>
 
 namespace ap = autodrone::planner;
 
@@ -21,21 +20,12 @@ struct Query {
 };
 
 std::vector<Query> load_scen(const std::string& path, const ap::Grid& g) {
-  std::ifstream in(path);
-  EXPECT_TRUE(in.good()) << path;
+  const std::vector<ap::ScenQuery> scen = ap::load_scen(path);
+  ap::check_scen_matches(scen, g, path);
   std::vector<Query> out;
-  std::string line;
-  std::getline(in, line);  // version
-  while (std::getline(in, line)) {
-    if (line.empty()) continue;
-    std::stringstream ls(line);
-    std::string bucket, map;
-    int w, h, sx, sy, gx, gy;
-    double ref;
-    ls >> bucket >> map >> w >> h >> sx >> sy >> gx >> gy >> ref;
-    EXPECT_EQ(w, g.width());
-    EXPECT_EQ(h, g.height());
-    out.push_back({{sx + 0.5, h - 1 - sy + 0.5}, {gx + 0.5, h - 1 - gy + 0.5}, ref});
+  for (const ap::ScenQuery& q : scen) {
+    const auto [from, to] = ap::scen_endpoints(q, g.cell_size());
+    out.push_back({from, to, q.optimal});
   }
   return out;
 }

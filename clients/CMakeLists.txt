@@ -20,6 +20,8 @@ add_custom_command(OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/view_assets.cpp
 add_library(autodrone_view_web STATIC view/web_server.cpp view/frame.cpp)
 target_include_directories(autodrone_view_web PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/view)
 target_link_libraries(autodrone_view_web PUBLIC Boost::headers PRIVATE autodrone_warnings)
+# GCC 12's false positive on boost::optional inside Beast 1.74's HTTP parser (see tests/CMakeLists.txt).
+target_compile_options(autodrone_view_web PRIVATE -Wno-maybe-uninitialized)
 find_package(Threads REQUIRED)
 target_link_libraries(autodrone_view_web PUBLIC Threads::Threads)
 add_executable(autodrone-view view/view.cpp ${CMAKE_CURRENT_BINARY_DIR}/view_assets.cpp)

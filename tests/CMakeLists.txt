@@ -155,6 +155,9 @@ gtest_discover_tests(apps_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS small)
 # clients/view: the frame and the web server of the live view (no DDS needed).
 add_executable(view_tests clients/frame_test.cpp clients/web_server_test.cpp)
 target_link_libraries(view_tests PRIVATE autodrone_view_web GTest::gtest_main autodrone_warnings)
+# GCC 12 sees boost::optional in Beast 1.74's response parser as maybe uninitialized
+# under the sanitizers (a false positive inside Boost's headers).
+target_compile_options(view_tests PRIVATE -Wno-maybe-uninitialized)
 gtest_discover_tests(view_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS small)
 
 # The live view in a real browser (Debian's chromium, playwright-core from

@@ -199,8 +199,10 @@ std::vector<Cell> Grid::cells_under_hull(const std::vector<Vec2>& points) const 
     x0 = std::min(x0, p.x()); x1 = std::max(x1, p.x());
     y0 = std::min(y0, p.y()); y1 = std::max(y1, p.y());
   }
-  int cx0 = std::max(0, static_cast<int>(std::floor(x0)) - 1), cx1 = std::min(width_ - 1, static_cast<int>(std::floor(x1)) + 1);
-  int cy0 = std::max(0, static_cast<int>(std::floor(y0)) - 1), cy1 = std::min(height_ - 1, static_cast<int>(std::floor(y1)) + 1);
+  // Clamped before the conversion: a finite but huge coordinate does not fit an int.
+  auto cell_of = [](double v) { return static_cast<int>(std::clamp(std::floor(v), -1e9, 1e9)); };
+  int cx0 = std::max(0, cell_of(x0) - 1), cx1 = std::min(width_ - 1, cell_of(x1) + 1);
+  int cy0 = std::max(0, cell_of(y0) - 1), cy1 = std::min(height_ - 1, cell_of(y1) + 1);
   for (int y = cy0; y <= cy1; ++y)
     for (int x = cx0; x <= cx1; ++x)
       if (hull_overlaps_open_box(hull, x, y, x + 1.0, y + 1.0)) out.push_back({x, y});
@@ -219,7 +221,11 @@ Grid Grid::from_polygons(double width_m, double height_m, double cell_size_m, co
   if (!(width_m > 0) || !(height_m > 0) || !std::isfinite(width_m) || !std::isfinite(height_m))
     throw MapError("area size must be positive and finite");
   // A tiny tolerance keeps 100 m / 0.1 m from becoming 1001 cells by rounding.
-  auto cells = [&](double extent) { return static_cast<int>(std::ceil(extent / cell_size_m - 1e-9)); };
+  auto cells = [&](double extent) {
+    const double n = std::ceil(extent / cell_size_m - 1e-9);
+    if (n > 65536) throw MapError("area of " + std::to_string(extent) + " m is " + std::to_string(n) + " cells of " + std::to_string(cell_size_m) + " m: more than 65536 a side");
+    return std::max(1, static_cast<int>(n));
+  };
   Grid g(cells(width_m), cells(height_m), cell_size_m);
   for (const Polygon& poly : polygons) g.add_polygon(poly);
   return g;

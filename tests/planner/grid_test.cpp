@@ -55,6 +55,21 @@ TEST(Grid, PolygonBlocksCellsOverlappingItsConvexHull) {
   EXPECT_EQ(g.blocked_count(), 10u);  // 4 + 3 + 2 + 1 cells under the triangle
 }
 
+TEST(Grid, AHugeFiniteCoordinateBlocksWhatItsHullCovers) {
+  // Found by fuzz-polygon: a vertex at -6.5e164 m overflowed the cell range's int.
+  const ap::Grid g = ap::Grid::from_polygons(4, 4, 1.0, {{{{-6.5e164, 0.5}, {3.5, 0.5}, {3.5, 1.5}}, 10.0}});
+  EXPECT_TRUE(g.blocked(3, 0));
+  EXPECT_TRUE(g.blocked(3, 1));
+  EXPECT_FALSE(g.blocked(3, 3));
+  // An area too big to grid is refused with its size, not allocated.
+  try {
+    ap::Grid::from_polygons(1e300, 10, 1.0, {});
+    FAIL() << "a 1e300 m area was gridded";
+  } catch (const ap::MapError& e) {
+    EXPECT_NE(std::string(e.what()).find("more than 65536 a side"), std::string::npos) << e.what();
+  }
+}
+
 TEST(Grid, PolygonAreaRoundsUp) {
   const ap::Grid g = ap::Grid::from_polygons(10.5, 3, 2.0, {});
   EXPECT_EQ(g.width(), 6);

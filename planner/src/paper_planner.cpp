@@ -19,6 +19,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <tuple>
 
 namespace autodrone::planner {
 namespace {
@@ -66,7 +67,10 @@ class PaperPlanner final : public PlannerImpl {
     if (segment_free(occ_, s, d)) { g[D] = detail::dist(s, d); heap.push(g[D], D); }
     out.expanded = 0;
     while (!heap.empty()) {
-      auto [gu, u] = heap.pop();
+      // Copies, not structured bindings: clang 14 (the fuzz build) cannot capture those in the lambda below.
+      const auto popped = heap.pop();
+      const auto gu = std::get<0>(popped);
+      const auto u = std::get<1>(popped);
       if (closed[u]) continue;
       closed[u] = 1;
       if (u == D) break;

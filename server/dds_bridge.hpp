@@ -6,6 +6,7 @@
 // makes it skip snapshots; events are reliable and never dropped: when a
 // reader's history is full the server queues them and retries after each step.
 
+#include "requests.hpp"
 #include "autodrone/dds/topics.hpp"
 #include "autodrone/sim/world.hpp"
 
@@ -26,19 +27,6 @@ struct RunState {
   double speed = 1;  ///< 0 = as fast as possible
   bool paused = false;
   bool finished = false;
-};
-
-/// A client's request after decoding: an order or a command. Decoding checks
-/// nothing: the session checks commands, the world orders and areas.
-struct Request {
-  std::string client_id;
-  std::uint64_t request_id = 0;
-  bool is_order = false;
-  sim::OrderDef order;         // is_order
-  std::string command;         // !is_order
-  std::int64_t steps = 0;
-  double value = 0;
-  planner::Polygon polygon;
 };
 
 class DdsBridge {

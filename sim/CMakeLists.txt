@@ -6,6 +6,7 @@ find_package(yaml-cpp REQUIRED)
 find_library(STB_LIBRARY stb REQUIRED)  # Debian's libstb-dev builds stb_image into libstb
 add_library(autodrone_sim
   src/scenario.cpp
+  src/map_image.cpp
   src/world.cpp
   src/state.cpp
   src/physics.cpp

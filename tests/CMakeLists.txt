@@ -62,7 +62,8 @@ add_executable(sim_tests
   sim/fleet_test.cpp
   sim/traffic_test.cpp
   sim/pilot_test.cpp
-  sim/flight_test.cpp)
+  sim/flight_test.cpp
+  sim/map_image_test.cpp)
 target_include_directories(sim_tests PRIVATE ${PROJECT_SOURCE_DIR}/sim/src)
 target_link_libraries(sim_tests PRIVATE autodrone::sim GTest::gtest_main autodrone_warnings)
 target_compile_definitions(sim_tests PRIVATE AUTODRONE_MAPS_DIR="${PROJECT_SOURCE_DIR}/scenarios/maps")
@@ -171,3 +172,19 @@ set_tests_properties(browser.view PROPERTIES LABELS browser TIMEOUT 300 RUN_SERI
 add_executable(idl_tests idl/mcap_test.cpp)
 target_link_libraries(idl_tests PRIVATE autodrone::mcap GTest::gtest_main autodrone_warnings)
 gtest_discover_tests(idl_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS small)
+
+# The fuzz targets' seeds and regression inputs, replayed without libFuzzer
+# (tests/fuzz/replay_main.cpp), here and under the sanitizers.
+set(fuzz_dir ${CMAKE_CURRENT_SOURCE_DIR}/fuzz)
+foreach(t movingai_map ascii_grid scen polygon planner scenario png_map request)
+  add_executable(fuzz_replay_${t} ${fuzz_dir}/${t}_fuzz.cpp ${fuzz_dir}/replay_main.cpp)
+  target_link_libraries(fuzz_replay_${t} PRIVATE autodrone::sim autodrone_warnings)
+  add_test(NAME fuzz.replay.${t} COMMAND fuzz_replay_${t} ${fuzz_dir}/corpus/${t} ${fuzz_dir}/regressions/${t})
+  set_tests_properties(fuzz.replay.${t} PROPERTIES LABELS small TIMEOUT 120)
+endforeach()
+foreach(t scenario png_map)
+  target_include_directories(fuzz_replay_${t} PRIVATE ${PROJECT_SOURCE_DIR}/sim/src)
+endforeach()
+target_sources(fuzz_replay_request PRIVATE ${PROJECT_SOURCE_DIR}/server/requests.cpp)
+target_include_directories(fuzz_replay_request PRIVATE ${PROJECT_SOURCE_DIR}/server)
+target_link_libraries(fuzz_replay_request PRIVATE autodrone::idl)

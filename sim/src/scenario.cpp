@@ -1,10 +1,12 @@
 #include "autodrone/sim/scenario.hpp"
 
-#include <stb/stb_image.h>
+#include "map_image.hpp"
+
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
 #include <fstream>
+#include <iterator>
 #include <set>
 #include <sstream>
 
@@ -166,20 +168,12 @@ void read_map(const Field& top, ScenarioDef& s, const std::string& source, const
   const double default_height = map.number_or("height", 1e9, 0.0);
   try {
     if (map.has("png")) {
-      // A bird's-eye image, one pixel per cell, top row first: pixels darker
-      // than the threshold (0..1 of full brightness) are obstacles, as in the
-      // paper's segmented images.
       const std::filesystem::path file = base_dir / map["png"].text();
       const double threshold = map.number_or("threshold", 0.5, 0.0, 1.0);
-      int w = 0, h = 0, channels = 0;
-      unsigned char* px = stbi_load(file.string().c_str(), &w, &h, &channels, 1);
-      if (!px) map["png"].fail(file.string() + ": cannot read the image (" + std::string(stbi_failure_reason()) + ")");
-      s.map = planner::Grid(w, h, cell);
-      for (int row = 0; row < h; ++row)
-        for (int x = 0; x < w; ++x)
-          if (px[static_cast<std::size_t>(row) * static_cast<std::size_t>(w) + static_cast<std::size_t>(x)] < threshold * 255.0)
-            s.map.set(x, h - 1 - row, true, default_height);
-      stbi_image_free(px);
+      std::ifstream in(file, std::ios::binary);
+      if (!in) map["png"].fail(file.string() + ": cannot read the image (no such file, or it cannot be opened)");
+      const std::vector<std::uint8_t> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+      s.map = grid_from_image(bytes, file.string(), cell, threshold, default_height);
     } else if (map.has("movingai")) {
       s.map = planner::Grid::from_movingai(base_dir / map["movingai"].text(), cell, default_height);
     } else if (map.has("rows")) {

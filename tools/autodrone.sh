@@ -3,6 +3,7 @@
 #   tools/autodrone.sh run    install what is missing, build, run the default scenario
 #   tools/autodrone.sh test   install what is missing, build (CI preset), run every test
 #   tools/autodrone.sh bench  install, build, run the benchmarks (figures, CSV, SVG in build/bench/)
+#   tools/autodrone.sh fuzz [SECONDS]  build the libFuzzer targets with clang and run each for SECONDS (default 3600)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -43,6 +44,32 @@ build() {
   echo "== configure + build ($preset)"
   cmake --preset "$preset" >/dev/null
   cmake --build --preset "$preset" -j "$(nproc)"
+}
+
+# run_fuzzers SECONDS: the regression inputs first, then each target for
+# SECONDS on a copy of its seed corpus; exit 1 if any finds something.
+FUZZ_TARGETS=(movingai_map ascii_grid scen polygon scenario png_map request planner)
+run_fuzzers() {
+  local secs=$1 failed=0
+  mkdir -p build/fuzz/corpus build/fuzz/findings
+  for t in "${FUZZ_TARGETS[@]}"; do
+    local bin=build/fuzz/bin/fuzz-$t corpus=build/fuzz/corpus/$t
+    if [ -d "tests/fuzz/regressions/$t" ] && ls "tests/fuzz/regressions/$t"/* >/dev/null 2>&1; then
+      "$bin" -runs=1 "tests/fuzz/regressions/$t"/* >build/fuzz/$t-regressions.log 2>&1 || { echo "FAIL fuzz-$t: a regression input crashes again (build/fuzz/$t-regressions.log)"; failed=1; }
+    fi
+    mkdir -p "$corpus"
+    cp -n tests/fuzz/corpus/$t/* "$corpus"/ 2>/dev/null || true
+    local dict=()
+    [ "$t" = scenario ] && dict=(-dict=tests/fuzz/scenario.dict)
+    if "$bin" "$corpus" "${dict[@]}" -max_total_time="$secs" -timeout=10 -rss_limit_mb=2048 -max_len=8192 \
+         -print_final_stats=1 -artifact_prefix=build/fuzz/findings/$t- >build/fuzz/$t.log 2>&1; then
+      printf "   fuzz-%-13s %12s executions in %s s, nothing found\n" "$t" "$(sed -nE 's/^stat::number_of_executed_units: *([0-9]+)/\1/p' build/fuzz/$t.log)" "$secs"
+    else
+      echo "FAIL fuzz-$t found something: build/fuzz/$t.log, build/fuzz/findings/$t-*"
+      failed=1
+    fi
+  done
+  return $failed
 }
 
 cmd=${1:-run}
@@ -102,8 +129,16 @@ case "$cmd" in
     build/bin/autodrone-bench-dds --out build/bench
     bash bench/view_bench.sh build/bin build/bench
     ;;
+  fuzz)
+    install_missing clang libclang-rt-14-dev
+    echo "== configure + build (fuzz: clang, libFuzzer, ASan + UBSan)"
+    cmake --preset fuzz >/dev/null
+    cmake --build --preset fuzz -j "$(nproc)"
+    echo "== fuzzing, ${2:-3600} s a target"
+    run_fuzzers "${2:-3600}"
+    ;;
   *)
-    echo "usage: tools/autodrone.sh run|test|bench" >&2
+    echo "usage: tools/autodrone.sh run|test|bench|fuzz [SECONDS]" >&2
     exit 2
     ;;
 esac

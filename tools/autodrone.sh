@@ -116,6 +116,15 @@ case "$cmd" in
       echo "== tests under ASan + UBSan"
       (cd build/asan && ctest --output-on-failure -j "$(nproc)" --timeout 1800 -L 'planner|sim|dds|small' -LE 'pace|browser')
     fi
+    if [ "${AUTODRONE_SKIP_FUZZ:-0}" != 1 ]; then
+      # A short run of every fuzz target (the long campaign: tools/autodrone.sh fuzz).
+      install_missing clang libclang-rt-14-dev
+      echo "== configure + build (fuzz: clang, libFuzzer, ASan + UBSan)"
+      cmake --preset fuzz >/dev/null
+      cmake --build --preset fuzz -j "$(nproc)"
+      echo "== fuzzing, ${AUTODRONE_FUZZ_SECONDS:-10} s a target"
+      run_fuzzers "${AUTODRONE_FUZZ_SECONDS:-10}"
+    fi
     ;;
   bench)
     install_missing

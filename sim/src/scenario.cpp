@@ -38,7 +38,9 @@ struct Field {
     if (!node.IsMap()) fail("expected a mapping");
     std::set<std::string> allowed(keys.begin(), keys.end());
     for (const auto& kv : node) {
-      const std::string k = kv.first.as<std::string>();
+      // A key that is a list or a mapping (found by fuzz-scenario) is not a field name.
+      if (!kv.first.IsScalar()) Field{kv.first, path, source}.fail("a field name must be a plain word, not a list or a mapping");
+      const std::string k = kv.first.Scalar();
       if (!allowed.count(k)) {
         std::string list;
         for (const char* a : keys) list += std::string(list.empty() ? "" : ", ") + a;
@@ -415,7 +417,26 @@ ExpectDef read_expect(const Field& x) {
 
 }  // namespace
 
+namespace {
+ScenarioDef parse_checked(const std::string& text, const std::string& source, const std::filesystem::path& base_dir);
+}  // namespace
+
 ScenarioDef parse_scenario(const std::string& text, const std::string& source, const std::filesystem::path& base_dir) {
+  // Every yaml-cpp error that the field checks did not turn into a named one
+  // still leaves as a ScenarioError naming the file, line and column.
+  try {
+    return parse_checked(text, source, base_dir);
+  } catch (const YAML::Exception& e) {
+    std::ostringstream os;
+    os << source;
+    if (!e.mark.is_null()) os << ":" << e.mark.line + 1 << ":" << e.mark.column + 1;
+    os << ": " << e.msg;
+    throw ScenarioError(os.str());
+  }
+}
+
+namespace {
+ScenarioDef parse_checked(const std::string& text, const std::string& source, const std::filesystem::path& base_dir) {
   YAML::Node root;
   try {
     root = YAML::Load(text);
@@ -455,6 +476,7 @@ ScenarioDef parse_scenario(const std::string& text, const std::string& source, c
   check_airspace(top, s);
   return s;
 }
+}  // namespace
 
 ScenarioDef load_scenario(const std::filesystem::path& file) {
   std::ifstream in(file, std::ios::binary);

@@ -33,13 +33,29 @@ TEST(MapImage, DarkPixelsAreObstaclesTopRowFirst) {
   EXPECT_EQ(g.blocked_count(), 2u);
 }
 
+TEST(MapImage, AChunkLongerThanTheFileIsRefusedBeforeStbSeesIt) {
+  // Found by fuzz-png_map: a chunk claiming 2 GB made stb_image allocate it.
+  std::vector<std::uint8_t> p = png(2, 2, {0, 0, 0, 0});
+  const std::size_t idat = 33;  // signature 8 + IHDR 25: the IDAT chunk's length field
+  ASSERT_EQ(std::string(p.begin() + idat + 4, p.begin() + idat + 8), "IDAT");
+  p[idat] = 0x7f;
+  try {
+    sim::grid_from_image(p, "bomb.png", 1, 0.5, 1e9);
+    FAIL() << "a chunk past the end was read";
+  } catch (const ap::MapError& e) {
+    EXPECT_NE(std::string(e.what()).find("bomb.png: the PNG's IDAT chunk at byte 33 claims"), std::string::npos) << e.what();
+  }
+  p.resize(40);
+  EXPECT_THROW(sim::grid_from_image(p, "cut.png", 1, 0.5, 1e9), ap::MapError);
+}
+
 TEST(MapImage, WhatItCannotReadIsRefusedBeforeAnythingIsAllocated) {
   const std::vector<std::uint8_t> junk{'n', 'o', 't', ' ', 'a', 'n', ' ', 'i', 'm', 'a', 'g', 'e'};
   try {
     sim::grid_from_image(junk, "junk.png", 1, 0.5, 1e9);
     FAIL() << "junk was read";
   } catch (const ap::MapError& e) {
-    EXPECT_NE(std::string(e.what()).find("junk.png: cannot read the image"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("junk.png: not a PNG file"), std::string::npos) << e.what();
   }
   // A real PNG whose header claims 10 000 x 10 000 pixels: refused by its size, before decoding.
   std::vector<std::uint8_t> big = png(1, 1, {0});

@@ -53,6 +53,8 @@ TEST(Scenario, ErrorsNameFileLineColumnAndField) {
   EXPECT_EQ(error_of(base + "drone: {cruise_speed: fast}\n"), "t.yaml:12:23: drone.cruise_speed: expected a number, got 'fast'");
   EXPECT_EQ(error_of(base + "layers: [60, 30]\n"), "t.yaml:12:14: layers[1]: altitudes must increase");
   EXPECT_NE(error_of(base + "events:\n  - {time: 5}\n").find("t.yaml:13:5: events[0]: needs exactly one of"), std::string::npos);
+  // Found by fuzz-scenario: a key that is a list escaped as yaml-cpp's own exception.
+  EXPECT_EQ(error_of(base + "drone: {[1, 2]: 3}\n"), "t.yaml:12:9: drone: a field name must be a plain word, not a list or a mapping");
 }
 
 TEST(Scenario, RejectsInconsistentContent) {

@@ -72,6 +72,16 @@ run_fuzzers() {
   return $failed
 }
 
+# fuzz SECONDS: install clang, build the fuzz preset, run every target.
+fuzz() {
+  install_missing clang libclang-rt-14-dev
+  echo "== configure + build (fuzz: clang, libFuzzer, ASan + UBSan)"
+  cmake --preset fuzz >/dev/null
+  cmake --build --preset fuzz -j "$(nproc)"
+  echo "== fuzzing, $1 s a target"
+  run_fuzzers "$1"
+}
+
 cmd=${1:-run}
 case "$cmd" in
   run)
@@ -116,15 +126,8 @@ case "$cmd" in
       echo "== tests under ASan + UBSan"
       (cd build/asan && ctest --output-on-failure -j "$(nproc)" --timeout 1800 -L 'planner|sim|dds|small' -LE 'pace|browser')
     fi
-    if [ "${AUTODRONE_SKIP_FUZZ:-0}" != 1 ]; then
-      # A short run of every fuzz target (the long campaign: tools/autodrone.sh fuzz).
-      install_missing clang libclang-rt-14-dev
-      echo "== configure + build (fuzz: clang, libFuzzer, ASan + UBSan)"
-      cmake --preset fuzz >/dev/null
-      cmake --build --preset fuzz -j "$(nproc)"
-      echo "== fuzzing, ${AUTODRONE_FUZZ_SECONDS:-10} s a target"
-      run_fuzzers "${AUTODRONE_FUZZ_SECONDS:-10}"
-    fi
+    # A short run of every fuzz target (the long campaign: tools/autodrone.sh fuzz).
+    [ "${AUTODRONE_SKIP_FUZZ:-0}" = 1 ] || fuzz "${AUTODRONE_FUZZ_SECONDS:-10}"
     ;;
   bench)
     install_missing
@@ -139,12 +142,7 @@ case "$cmd" in
     bash bench/view_bench.sh build/bin build/bench
     ;;
   fuzz)
-    install_missing clang libclang-rt-14-dev
-    echo "== configure + build (fuzz: clang, libFuzzer, ASan + UBSan)"
-    cmake --preset fuzz >/dev/null
-    cmake --build --preset fuzz -j "$(nproc)"
-    echo "== fuzzing, ${2:-3600} s a target"
-    run_fuzzers "${2:-3600}"
+    fuzz "${2:-3600}"
     ;;
   *)
     echo "usage: tools/autodrone.sh run|test|bench|fuzz [SECONDS]" >&2

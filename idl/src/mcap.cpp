@@ -119,6 +119,15 @@ Channel read_channel(Cursor& c) {
   ch.metadata = c.map();
   return ch;
 }
+Message read_message(Cursor& c) {
+  Message m;
+  m.channel_id = c.get<std::uint16_t>();
+  m.sequence = c.get<std::uint32_t>();
+  m.log_time = c.get<std::uint64_t>();
+  m.publish_time = c.get<std::uint64_t>();
+  m.data.assign(c.at, c.end);
+  return m;
+}
 std::string schema_content(const Schema& s) {
   std::string c;
   put<std::uint16_t>(c, s.id);
@@ -346,6 +355,20 @@ Reader::Reader(const std::string& path) : path_(path) {
   c.at += sizeof kMagic;
   c.end -= sizeof kMagic;
   bool data_end = false, footer = false, have_stats = false;
+  // Schemas, channels and messages read the same inside a chunk and outside one.
+  auto take = [&](std::uint8_t op, Cursor& r) {
+    if (op == kSchema) {
+      Schema x = read_schema(r);
+      schemas_[x.id] = std::move(x);
+    } else if (op == kChannel) {
+      Channel x = read_channel(r);
+      channels_[x.id] = std::move(x);
+    } else if (op == kMessage) {
+      Message m = read_message(r);
+      if (!channels_.count(m.channel_id)) r.fail("a message on channel " + std::to_string(m.channel_id) + ", which no Channel record defines");
+      messages_.push_back(std::move(m));
+    }
+  };
   std::uint64_t chunks_seen = 0;
   std::map<std::uint64_t, std::uint64_t> chunk_lengths;  // offset -> record length
   while (c.at < c.end && !footer) {
@@ -360,16 +383,11 @@ Reader::Reader(const std::string& path) : path_(path) {
         profile_ = r.string();
         library_ = r.string();
         break;
-      case kSchema: {
-        Schema s = read_schema(r);
-        schemas_[s.id] = std::move(s);
+      case kSchema:
+      case kChannel:
+      case kMessage:
+        take(op, r);
         break;
-      }
-      case kChannel: {
-        Channel ch = read_channel(r);
-        channels_[ch.id] = std::move(ch);
-        break;
-      }
       case kChunk: {
         chunk_lengths[static_cast<std::uint64_t>(record - base)] = static_cast<std::uint64_t>(c.at - record);
         ++chunks_seen;
@@ -389,33 +407,8 @@ Reader::Reader(const std::string& path) : path_(path) {
           records.need(ilen);
           Cursor ir{path, base, records.at, records.at + ilen};
           records.at += ilen;
-          if (iop == kMessage) {
-            Message m;
-            m.channel_id = ir.get<std::uint16_t>();
-            m.sequence = ir.get<std::uint32_t>();
-            m.log_time = ir.get<std::uint64_t>();
-            m.publish_time = ir.get<std::uint64_t>();
-            m.data.assign(ir.at, ir.end);
-            if (!channels_.count(m.channel_id)) ir.fail("a message on channel " + std::to_string(m.channel_id) + ", which no Channel record defines");
-            messages_.push_back(std::move(m));
-          } else if (iop == kSchema) {
-            Schema s = read_schema(ir);
-            schemas_[s.id] = std::move(s);
-          } else if (iop == kChannel) {
-            Channel ch = read_channel(ir);
-            channels_[ch.id] = std::move(ch);
-          }
+          take(iop, ir);
         }
-        break;
-      }
-      case kMessage: {
-        Message m;
-        m.channel_id = r.get<std::uint16_t>();
-        m.sequence = r.get<std::uint32_t>();
-        m.log_time = r.get<std::uint64_t>();
-        m.publish_time = r.get<std::uint64_t>();
-        m.data.assign(r.at, r.end);
-        messages_.push_back(std::move(m));
         break;
       }
       case kDataEnd: {

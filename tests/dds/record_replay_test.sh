@@ -10,12 +10,15 @@ wait "$SERVER" || true
 grep -q '"topic":"autodrone/world"' "$WORK/live.jsonl" || fail "the recording lacks World"
 grep -q '"topic":"autodrone/drone_state"' "$WORK/live.jsonl" || fail "the recording lacks DroneState"
 
-"$BIN/autodrone-record" "$WORK/replayed.jsonl" --domain "$DOMAIN" --duration 6 &
-REC=$!
-PIDS+=("$REC")
-"$BIN/autodrone-record" "$WORK/replayed.mcap" --domain "$DOMAIN" --duration 6 &
-REC_MCAP=$!
-PIDS+=("$REC_MCAP")
+# record_in_background FILE: a 6 s recorder; its pid in REC.
+record_in_background() {
+  "$BIN/autodrone-record" "$1" --domain "$DOMAIN" --duration 6 &
+  REC=$!
+  PIDS+=("$REC")
+}
+record_in_background "$WORK/replayed.mcap"
+REC_MCAP=$REC
+record_in_background "$WORK/replayed.jsonl"
 sleep 0.5
 "$BIN/autodrone-replay" "$WORK/live.jsonl" --domain "$DOMAIN" --speed 2 || fail "replay failed"
 wait "$REC" || fail "second recorder failed"
@@ -35,9 +38,7 @@ JS=$(cd "$HERE/../js" && pwd)
 [ -d "$JS/node_modules/@mcap/core" ] || fail "@mcap/core is missing: run npm ci in tests/js (tools/autodrone.sh test does)"
 node "$JS/mcap_test.mjs" "$WORK/replayed.mcap" /map /drones/poses /clock /autodrone/world /autodrone/drone_state /autodrone/event \
   >"$WORK/mcap-counts.json" || fail "Foxglove's readers refused the MCAP recording"
-"$BIN/autodrone-record" "$WORK/from-mcap.jsonl" --domain "$DOMAIN" --duration 6 &
-REC=$!
-PIDS+=("$REC")
+record_in_background "$WORK/from-mcap.jsonl"
 sleep 0.5
 "$BIN/autodrone-replay" "$WORK/replayed.mcap" --domain "$DOMAIN" --speed 2 || fail "replay of the MCAP recording failed"
 wait "$REC" || fail "the recorder of the MCAP replay failed"

@@ -65,6 +65,8 @@ nlohmann::json make_report(const sim::World& world, const sim::Metrics& m, const
       {"injected_failures", m.injected_failures},
       {"deliveries_per_hour", m.deliveries_per_hour},
       {"utilisation", m.utilisation},
+      {"energy_wh", m.energy_wh},
+      {"energy_wh_per_delivery", m.delivered > 0 ? m.energy_wh / m.delivered : 0.0},
       {"on_time_rate", m.on_time_rate},
       {"greedy_ratio_mean", m.greedy_ratio_mean},
       {"greedy_ratio_max", m.greedy_ratio_max},

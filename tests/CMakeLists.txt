@@ -72,6 +72,7 @@ gtest_discover_tests(sim_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS sim)
 # Every shipped scenario runs headless in fast time and must meet its expect:
 # block; a summary table of their reports follows them.
 file(GLOB shipped_scenarios ${PROJECT_SOURCE_DIR}/scenarios/*/*.yaml)
+list(FILTER shipped_scenarios EXCLUDE REGEX "/scenarios/sweeps/")  # sweep files, checked by sweep_tests
 foreach(s ${shipped_scenarios})
   get_filename_component(name ${s} NAME_WE)
   get_filename_component(dir ${s} DIRECTORY)
@@ -188,3 +189,16 @@ endforeach()
 target_sources(fuzz_replay_request PRIVATE ${PROJECT_SOURCE_DIR}/server/requests.cpp)
 target_include_directories(fuzz_replay_request PRIVATE ${PROJECT_SOURCE_DIR}/server)
 target_link_libraries(fuzz_replay_request PRIVATE autodrone::idl)
+
+# tools/sweep: the sweep file, its plan folder and the collection, one test file a source file.
+add_executable(sweep_tests sweep/sweep_test.cpp sweep/plan_test.cpp sweep/collect_test.cpp)
+target_link_libraries(sweep_tests PRIVATE autodrone::sweep GTest::gtest_main autodrone_warnings)
+target_compile_definitions(sweep_tests PRIVATE AUTODRONE_SCENARIOS_DIR="${PROJECT_SOURCE_DIR}/scenarios")
+gtest_discover_tests(sweep_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS small)
+add_test(NAME cli.sweep COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep/sweep_cli_test.sh $<TARGET_FILE_DIR:autodrone-sweep> ${PROJECT_SOURCE_DIR}
+         ${CMAKE_CURRENT_BINARY_DIR}/sweep-cli)
+set_tests_properties(cli.sweep PROPERTIES LABELS small TIMEOUT 300)
+# A real single-node Slurm (munged, slurmctld, slurmd) started and stopped by the test.
+add_test(NAME slurm.sweep COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm/slurm_test.sh $<TARGET_FILE_DIR:autodrone-sweep> ${PROJECT_SOURCE_DIR}
+         ${CMAKE_CURRENT_BINARY_DIR}/slurm)
+set_tests_properties(slurm.sweep PROPERTIES LABELS slurm TIMEOUT 300 SKIP_RETURN_CODE 77)

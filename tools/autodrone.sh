@@ -12,6 +12,8 @@ PACKAGES=(cmake ninja-build g++ libeigen3-dev libbox2d-dev cyclonedds-dev cyclon
           libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libgtest-dev libstb-dev libboost-dev)
 # The browser tests: Debian's chromium, and Node.js with npm for playwright-core.
 BROWSER_PACKAGES=(chromium nodejs)
+# The sweep test on a real Slurm: slurmctld, slurmd and the client commands, and munge.
+SLURM_PACKAGES=(slurm-wlm munge)
 
 install_missing() {
   local missing=()
@@ -114,7 +116,7 @@ case "$cmd" in
       --method paper --svg build/out/fig3a.svg
     ;;
   test)
-    install_missing
+    install_missing "${SLURM_PACKAGES[@]}"
     install_browser_tests
     build ci
     echo "== tests"

@@ -72,6 +72,7 @@ void drain(const ScenarioDef& sc, State& st, Drone& d) {
     default: return;
   }
   d.view.battery_wh -= w * st.dt / 3600;
+  st.counters.energy_wh += w * st.dt / 3600;
   d.busy_time += st.dt;
   if (d.view.battery_wh <= 0) { d.view.battery_wh = 0; fail(st, d, "battery empty"); }
 }

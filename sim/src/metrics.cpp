@@ -176,6 +176,7 @@ Metrics full_metrics(const State& st) {
   m.separation_losses = st.counters.separation_losses;
   m.failures = st.counters.failures;
   m.injected_failures = st.counters.injected_failures;
+  m.energy_wh = st.counters.energy_wh;
   int on_time = 0;
   double ratio_sum = 0;
   for (const Order& o : st.orders) {

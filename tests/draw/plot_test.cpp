@@ -64,3 +64,24 @@ TEST(Plot, BarsAndAnEmptyChart) {
   ad::draw_chart(e, {}, 0, 0, 300, 200);
   EXPECT_NE(e.svg().find(">no data<"), std::string::npos);
 }
+
+TEST(Plot, ACategoricalAxisLabelsItsTicksAndPlacesPointsByIndex) {
+  ad::Canvas c(400, 300);
+  ad::ChartDef def;
+  def.x_categories = {"fewest_cells", "shortest"};
+  def.series.push_back({"", ad::palette(1), {{0, 5}, {1, 7}}, {}});
+  ad::draw_chart(c, def, 0, 0, 400, 300);
+  const std::string svg = c.svg();
+  EXPECT_NE(svg.find(">fewest_cells<"), std::string::npos);
+  EXPECT_NE(svg.find(">shortest<"), std::string::npos);
+  // Indices 0 and 1 sit a half slot in from the ends: neither point is on the frame.
+  const auto px = c.raster();
+  int lo = 400, hi = -1;
+  for (int y = 0; y < 300; ++y)
+    for (int x = 0; x < 400; ++x) {
+      const std::size_t i = (static_cast<std::size_t>(y) * 400 + static_cast<std::size_t>(x)) * 3;
+      if (ad::Rgb{px[i], px[i + 1], px[i + 2]} == ad::palette(1)) lo = std::min(lo, x), hi = std::max(hi, x);
+    }
+  EXPECT_GT(lo, 100);
+  EXPECT_LT(hi, 320);
+}

@@ -35,12 +35,16 @@ TEST(Energy, DrainChargeAndEmpty) {
   drain(sc, st, d);
   EXPECT_NEAR(before - d.view.battery_wh, hover_power_w(sc.drone.empty_mass) * st.dt / 3600, 1e-12);
   EXPECT_DOUBLE_EQ(d.busy_time, st.dt);
+  // The fleet's counter holds what every battery gave, and charging does not take it back.
+  EXPECT_NEAR(st.counters.energy_wh, before - d.view.battery_wh, 1e-12);
+  const double drawn = st.counters.energy_wh;
   // On a charger: 360 W for one step of 1/50 s is 0.002 Wh.
   d.view.phase = Phase::charging;
   d.on_charger = true;
   d.view.battery_wh = 50;
   drain(sc, st, d);
   EXPECT_NEAR(d.view.battery_wh, 50.002, 1e-12);
+  EXPECT_EQ(st.counters.energy_wh, drawn);
   // Empty in flight: the drone fails, once, and says why.
   d.view.phase = Phase::cruise;
   d.view.battery_wh = 1e-6;

@@ -113,10 +113,14 @@ TEST(World, DeliversEveryOrderWithoutCollisions) {
   EXPECT_EQ(m.collisions, 0);
   EXPECT_EQ(m.failures, 0);
   EXPECT_EQ(count(log, "\"returned\""), 8u);
+  double round_trips_wh = 0;
   for (const sim::OrderMetrics& o : m.per_order) {
     EXPECT_GE(o.greedy_ratio, 0.999) << o.id;
     EXPECT_GT(o.energy_wh, 0) << o.id;
+    round_trips_wh += o.energy_wh;
   }
+  // Every drone flew only for orders: the fleet's draw is the sum of the round trips.
+  EXPECT_NEAR(m.energy_wh, round_trips_wh, 1e-6 * round_trips_wh);
   // Every journey out and back is recorded.
   ASSERT_EQ(m.journeys.size(), 16u);
   int back = 0;

@@ -103,6 +103,8 @@ void draw_chart(Canvas& c, const ChartDef& def, double x, double y, double w, do
   ay.p0 = bottom, ay.p1 = top;
   if (bars) {
     ax.lo = 0, ax.hi = static_cast<double>(def.bars.size());
+  } else if (!def.x_categories.empty()) {
+    ax.lo = -0.5, ax.hi = static_cast<double>(def.x_categories.size()) - 0.5;
   } else {
     ax.log = def.log_x;
     std::tie(ax.lo, ax.hi) = range(xs, def.log_x, false);
@@ -117,7 +119,13 @@ void draw_chart(Canvas& c, const ChartDef& def, double x, double y, double w, do
     c.line({left, py}, {right, py}, {kGrid, 1});
     c.text({left - 5, py + 4}, tick_label(v) + def.y_suffix, 10, kInk, Anchor::end);
   }
-  if (!bars)
+  if (!bars && !def.x_categories.empty())
+    for (std::size_t k = 0; k < def.x_categories.size(); ++k) {
+      const double px = ax.at(static_cast<double>(k));
+      c.line({px, bottom}, {px, bottom + 4}, {kInk, 1});
+      c.text({px, bottom + 16}, def.x_categories[k], 10, kInk, Anchor::middle);
+    }
+  else if (!bars)
     for (double v : ticks(ax.lo, ax.hi, ax.log)) {
       const double px = ax.at(v);
       if (px < left - 0.5 || px > right + 0.5) continue;

@@ -119,6 +119,7 @@ struct Metrics {
   int collisions = 0, separation_losses = 0, failures = 0;
   int injected_failures = 0;   ///< of the failures, those a timed `fail_drone` event caused
   double deliveries_per_hour = 0;
+  double energy_wh = 0;        ///< drawn from the batteries by the whole fleet, every phase and journey (failed ones too), Wh
   double utilisation = 0;      ///< fraction of drone time spent away from idle and charging
   double on_time_rate = 1;
   double greedy_ratio_mean = 0, greedy_ratio_max = 0;
@@ -143,6 +144,7 @@ struct Counters {
   int collisions = 0, separation_losses = 0, failures = 0, injected_failures = 0;
   double on_time_rate = 1;    ///< of the delivered orders
   double deliveries_per_hour = 0;
+  double energy_wh = 0;       ///< drawn from the batteries by the whole fleet so far (charging not subtracted), Wh
   std::uint64_t planner_calls = 0;
   double planner_us_p99 = 0;  ///< from a log-spaced histogram: within 2 % of the exact figure; wall-clock
 };

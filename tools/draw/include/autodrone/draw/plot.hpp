@@ -41,6 +41,9 @@ struct ChartDef {
   bool log_y = false;
   std::string y_suffix;     ///< appended to the y tick labels ("x", " ms")
   std::vector<Series> series;
+  /// When not empty: a categorical x axis; series' x values are indices into
+  /// it (0, 1, ...) and the ticks show these labels.
+  std::vector<std::string> x_categories;
   std::vector<Bar> bars;    ///< when not empty: a bar chart (x is the bars' order; series are ignored)
   std::vector<Reference> references;
 };

@@ -83,7 +83,11 @@ std::string tick_label(double v) {
 }
 
 void draw_chart(Canvas& c, const ChartDef& def, double x, double y, double w, double h) {
-  const double left = x + 58, right = x + w - 14, top = y + (def.title.empty() ? 14 : 30);
+  std::size_t named = 0, longest = 0;
+  for (const Series& s : def.series)
+    if (!s.name.empty()) ++named, longest = std::max(longest, s.name.size());
+  const double legend_w = def.legend_outside && named ? 36 + 5.2 * static_cast<double>(longest) : 0.0;
+  const double left = x + 58, right = x + w - 14 - legend_w, top = y + (def.title.empty() ? 14 : 30);
   const bool bars = !def.bars.empty();
   const double bottom = y + h - (bars ? 62 : 44);
   if (!def.title.empty()) c.text({x + w / 2, y + 18}, def.title, 13, kInk, Anchor::middle);
@@ -100,6 +104,11 @@ void draw_chart(Canvas& c, const ChartDef& def, double x, double y, double w, do
   Axis ax, ay;
   ay.log = def.log_y;
   std::tie(ay.lo, ay.hi) = range(ys, def.log_y, bars);
+  if (!def.log_y && !bars) {  // a little room, so that points at a round extreme do not sit on the frame
+    const double pad = 0.03 * (ay.hi - ay.lo);
+    ay.hi += pad;
+    if (ay.lo != 0) ay.lo -= pad;
+  }
   ay.p0 = bottom, ay.p1 = top;
   if (bars) {
     ax.lo = 0, ax.hi = static_cast<double>(def.bars.size());
@@ -171,16 +180,15 @@ void draw_chart(Canvas& c, const ChartDef& def, double x, double y, double w, do
     for (const Point& p : pts) c.circle(p, 3, s.colour);
   }
   // The legend's backing, so lines under it do not cross its text.
-  std::size_t named = 0, longest = 0;
-  for (const Series& s : def.series)
-    if (!s.name.empty()) ++named, longest = std::max(longest, s.name.size());
-  if (named) c.rect(left + 4, top + 4, 32 + 6.0 * static_cast<double>(longest), 14.0 * static_cast<double>(named) + 4, {255, 255, 255}, 0.85);
+  const double lx = def.legend_outside ? right + 6 : left;
+  if (named && !def.legend_outside)
+    c.rect(left + 4, top + 4, 32 + 6.0 * static_cast<double>(longest), 14.0 * static_cast<double>(named) + 4, {255, 255, 255}, 0.85);
   int legend = 0;
   for (const Series& s : def.series) {
     if (!s.name.empty()) {
       const double ly = top + 14 + 14 * legend++;
-      c.line({left + 8, ly - 4}, {left + 24, ly - 4}, {s.colour, 2, 1, s.dashed ? 6.0 : 0.0, s.dashed ? 4.0 : 0.0});
-      c.text({left + 28, ly}, s.name, 10, s.colour);
+      c.line({lx + 8, ly - 4}, {lx + 24, ly - 4}, {s.colour, 2, 1, s.dashed ? 6.0 : 0.0, s.dashed ? 4.0 : 0.0});
+      c.text({lx + 28, ly}, s.name, 10, s.colour);
     }
   }
 }

@@ -139,6 +139,7 @@ std::string plot(const std::filesystem::path& dir, const Plan& plan, const Colle
   draw::ChartDef chart;
   chart.y_label = metric;
   chart.title = metric + " (mean of the seeds, bars: +-1 sd)";
+  chart.legend_outside = true;
   // x: the parameter's values in the plan's order; numbers get a numeric axis.
   std::vector<std::string> xs;
   std::size_t k = plan.parameters.size();
@@ -180,8 +181,8 @@ std::string plot(const std::filesystem::path& dir, const Plan& plan, const Colle
     for (std::size_t i = 0; i < order.size(); ++i) sorted.points[i] = s.points[order[i]], sorted.spread[i] = s.spread[order[i]];
     s = sorted;
   }
-  draw::Canvas canvas(720, 440);
-  draw::draw_chart(canvas, chart, 0, 0, 720, 440);
+  draw::Canvas canvas(900, 440);
+  draw::draw_chart(canvas, chart, 0, 0, 900, 440);
   const std::string stem = stem_part(metric) + "-vs-" + stem_part(k < plan.parameters.size() ? by : std::string("base"));
   draw::write_plot(canvas, (dir / stem).string());
   return stem;

@@ -46,6 +46,7 @@ struct ChartDef {
   std::vector<std::string> x_categories;
   std::vector<Bar> bars;    ///< when not empty: a bar chart (x is the bars' order; series are ignored)
   std::vector<Reference> references;
+  bool legend_outside = false;  ///< the legend right of the plot area, not over its top-left corner
 };
 
 /// Round tick values spanning [lo, hi] (lo < hi): about `target` of them on a

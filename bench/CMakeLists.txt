@@ -16,3 +16,6 @@ target_link_libraries(autodrone-bench-memory PRIVATE autodrone::sim CLI11::CLI11
 add_executable(autodrone-bench-altitude altitude_bench.cpp)
 target_link_libraries(autodrone-bench-altitude PRIVATE autodrone::sim CLI11::CLI11 autodrone_warnings)
 target_compile_definitions(autodrone-bench-altitude PRIVATE AUTODRONE_SCENARIOS_DIR="${PROJECT_SOURCE_DIR}/scenarios")
+# The order journal: write cost per sync policy, and the replay of a resume.
+add_executable(autodrone-bench-journal journal_bench.cpp)
+target_link_libraries(autodrone-bench-journal PRIVATE autodrone_server_core CLI11::CLI11 autodrone_warnings)

@@ -292,6 +292,8 @@ void DdsBridge::publish_status(const RunState& run) {
   s.state_samples = state_samples_;
   s.state_snapshots_skipped = snapshots_skipped_;
   s.events_queued = event_queue_.size();
+  s.resumed = run.resumed;
+  s.resumed_at = run.resumed_at;
   status_writer_.write(s);
 }
 

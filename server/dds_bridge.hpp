@@ -27,6 +27,8 @@ struct RunState {
   double speed = 1;  ///< 0 = as fast as possible
   bool paused = false;
   bool finished = false;
+  bool resumed = false;    ///< resumed from a journal
+  double resumed_at = 0;   ///< sim time of the resume, s
 };
 
 class DdsBridge {

@@ -4,7 +4,9 @@
 // run was interrupted (a signal or a stop command: expect is then not
 // judged), 1 if it does not hold, 2 on bad input or a DDS failure.
 #include "dds_bridge.hpp"
+#include "journal.hpp"
 #include "report.hpp"
+#include "resume.hpp"
 #include "session.hpp"
 #include "run_render.hpp"
 
@@ -15,10 +17,12 @@
 
 #include <atomic>
 #include <csignal>
+#include <cstring>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <memory>
 #include <optional>
 #include <thread>
 
@@ -43,7 +47,12 @@ int main(int argc, char** argv) {
   double speed = 1.0, rate = 10.0;
   int domain = 0;
   std::optional<std::uint64_t> seed;
-  app.add_option("--scenario", scenario_path, "scenario YAML file")->required();
+  std::string journal_path, resume_path, journal_sync = "always";
+  app.add_option("--scenario", scenario_path, "scenario YAML file (with --resume: the journal's, unless given)");
+  app.add_option("--journal", journal_path, "journal every request and how far the run got, to resume it after a crash (docs/simulation.md)");
+  app.add_option("--resume", resume_path, "resume the run of this journal after a crash; the journal goes on in the same file");
+  app.add_option("--journal-sync", journal_sync, "always: fdatasync each request's record before its reply (default); none: leave it to the OS")
+      ->check(CLI::IsMember({"always", "none"}));
   app.add_flag("--no-dds", no_dds, "run headless, without DDS");
   app.add_option("--domain", domain, "DDS domain id (0..232)")->check(CLI::Range(0, 232));
   app.add_option("--rate", rate, "DroneState rate, Hz of sim time (at most this often per wall second)")->check(CLI::Range(0.01, 1000.0));
@@ -67,8 +76,25 @@ int main(int argc, char** argv) {
     return app.exit(e) == 0 ? 0 : 2;
   }
   if (no_dds && start_paused) { std::cerr << "autodrone-server: --paused needs DDS (a resume command ends the pause)\n"; return 2; }
+  if (!resume_path.empty() && !journal_path.empty() && journal_path != resume_path) {
+    std::cerr << "autodrone-server: --resume goes on in its own journal: leave out --journal, or give it the same file\n";
+    return 2;
+  }
+  if (scenario_path.empty() && resume_path.empty()) { std::cerr << "autodrone-server: --scenario is required (or --resume JOURNAL)\n"; return 2; }
+  const auto sync = journal_sync == "none" ? server::JournalSync::none : server::JournalSync::always;
+  std::optional<server::Journal> prior;
   sim::ScenarioDef def;
   try {
+    if (!resume_path.empty()) {
+      prior = server::read_journal(resume_path);
+      if (!prior->cut.empty()) std::cerr << "autodrone-server: " << resume_path << ": " << prior->cut << "\n";
+      if (scenario_path.empty()) scenario_path = prior->header.scenario;
+      if (server::file_crc(scenario_path) != prior->header.scenario_crc)
+        throw server::JournalError(scenario_path + ": not the scenario " + resume_path + " was written for (it changed, or it is another file)");
+      if (seed && *seed != prior->header.seed)
+        throw server::JournalError("--seed " + std::to_string(*seed) + ": the journal's run used seed " + std::to_string(prior->header.seed));
+      seed = prior->header.seed;
+    }
     def = sim::load_scenario(scenario_path);
     if (seed) def.seed = *seed;
   } catch (const std::exception& e) {
@@ -86,14 +112,57 @@ int main(int argc, char** argv) {
   if (!render_paths.empty()) tracer.emplace(world);
   server::RunState run{0, fast ? 0 : speed, start_paused, false};
   server::Pace pace{run.speed};
+  std::unique_ptr<server::JournalWriter> journal;
+  try {
+    if (prior) journal = std::make_unique<server::JournalWriter>(resume_path, prior->whole_bytes, sync);
+    else if (!journal_path.empty())
+      journal = std::make_unique<server::JournalWriter>(
+          journal_path, server::JournalHeader{std::filesystem::absolute(scenario_path).string(), server::file_crc(scenario_path), def.seed}, sync);
+  } catch (const server::JournalError& e) {
+    std::cerr << "autodrone-server: journal: " << e.what() << "\n";
+    return 2;
+  }
   std::optional<server::DdsBridge> bridge;
   std::optional<server::Session> session;
   try {
-    if (!no_dds) bridge.emplace(static_cast<dds_domainid_t>(domain), world, rate), session.emplace(world, *bridge, run, pace);
+    if (!no_dds) bridge.emplace(static_cast<dds_domainid_t>(domain), world, rate), session.emplace(world, *bridge, run, pace, journal.get());
   } catch (const std::exception& e) {
     std::cerr << "autodrone-server: DDS: " << e.what() << "\n";
     return 2;
   }
+  std::uint64_t events_emitted = 0;
+  nlohmann::json resumed_report;  // null unless resumed
+  if (prior) {
+    // The crashed run again, in fast time and silently, with its requests at their steps.
+    const auto r0 = Clock::now();
+    server::Controls controls{run, pace};
+    server::Replayed rep;
+    try {
+      rep = server::replay_journal(world, controls, *prior, [&](std::span<const sim::Event> step_events) {
+        for (const sim::Event& e : step_events) events << sim::to_json_line(e) << '\n';
+        if (tracer) tracer->add(world, step_events);
+      });
+      journal->resumed(world.steps(), world.time());
+    } catch (const server::JournalError& e) {
+      std::cerr << "autodrone-server: resume: " << e.what() << "\n";
+      return 2;
+    }
+    events_emitted = rep.events;
+    if (session) session->restore(rep.answers, rep.step_budget);
+    if (no_dds) run.paused = false;
+    pace.anchor(world.time());
+    run.resumed = true, run.resumed_at = world.time();
+    const sim::Counters c = world.counters();
+    std::fprintf(stderr, "autodrone-server: resumed %s at t = %.2f s (step %llu) in %.2f s: %llu requests replayed (%llu orders, %llu accepted), %d orders pending, %d delivered%s\n",
+                 resume_path.c_str(), world.time(), static_cast<unsigned long long>(world.steps()), seconds_since(r0),
+                 static_cast<unsigned long long>(rep.requests), static_cast<unsigned long long>(rep.orders), static_cast<unsigned long long>(rep.accepted_orders),
+                 c.pending, c.delivered, run.paused ? "; paused, as it was" : "");
+    resumed_report = {{"journal", resume_path}, {"at_s", world.time()}, {"step", world.steps()}, {"requests", rep.requests},
+                      {"orders", rep.orders}, {"replay_wall_s", seconds_since(r0)}};
+    if (!prior->cut.empty()) resumed_report["cut"] = prior->cut;
+  }
+  bool journal_failed = false;
+  double last_mark_wall = -1e300;
   std::signal(SIGINT, on_signal), std::signal(SIGTERM, on_signal);
   const bool tty = isatty(STDERR_FILENO) && !quiet;
   const auto t0 = Clock::now();
@@ -116,6 +185,23 @@ int main(int argc, char** argv) {
         }
         world.step();
         if (session && session->stepped()) status_changed = true;
+        events_emitted += world.step_events().size();
+        if (journal && !journal_failed) {
+          // How far the run got, before anyone sees this step's events: a
+          // resume replays to here and repeats none of them. A hash once a
+          // wall second checks the replay.
+          const double wall = seconds_since(t0);
+          const bool tick = wall - last_mark_wall >= 1.0;
+          if (tick || !world.step_events().empty()) {
+            try {
+              journal->mark(world.steps(), world.time(), events_emitted, tick ? world.state_hash() : 0);
+              if (tick) last_mark_wall = wall;
+            } catch (const server::JournalError& e) {
+              std::cerr << "\nautodrone-server: journal: " << e.what() << ": no more marks (requests are refused while it cannot be written)\n";
+              journal_failed = true;
+            }
+          }
+        }
         for (const sim::Event& e : world.step_events()) events << sim::to_json_line(e) << '\n';
         if (tracer) tracer->add(world, world.step_events());
         if (bridge) bridge->after_step(seconds_since(t0));
@@ -155,10 +241,22 @@ int main(int argc, char** argv) {
                            !early ? "" : g_signalled ? "a signal" : stopped ? "a stop command" : ""};
   const sim::Metrics m = world.metrics();
   const auto failed = server::judge(world, m, end);
-  const nlohmann::json report = server::make_report(world, m, end, failed);
+  nlohmann::json report = server::make_report(world, m, end, failed);
+  report["resumed"] = resumed_report;
+  if (journal) report["journal"] = {{"file", journal->file().string()}, {"records", journal->records()}, {"syncs", journal->syncs()},
+                                    {"sync", journal_sync}, {"failed", journal_failed}};
   if (!report_path.empty()) {
-    std::ofstream out(report_path);
-    if (!(out << report.dump(2) << "\n")) { std::cerr << "autodrone-server: " << report_path << ": cannot write\n"; return 2; }
+    // Written whole or not at all: to a temporary name, flushed, then renamed.
+    const std::string tmp = report_path + ".tmp";
+    std::ofstream out(tmp, std::ios::trunc);
+    out << report.dump(2) << "\n";
+    out.flush();
+    std::error_code ec;
+    if (!out || (out.close(), !out) || (std::filesystem::rename(tmp, report_path, ec), ec)) {
+      std::filesystem::remove(tmp, ec);
+      std::cerr << "autodrone-server: " << report_path << ": cannot write the report (" << std::strerror(errno) << "): none written\n";
+      return 2;
+    }
   }
   if (tracer) {
     const draw::Canvas picture = draw::draw_run(tracer->picture(world, render::figures_line(report)));

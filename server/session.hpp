@@ -5,6 +5,7 @@
 // the world, and the stop with its linger for a lost reply.
 
 #include "dds_bridge.hpp"
+#include "journal.hpp"
 
 #include <atomic>
 #include <chrono>
@@ -42,18 +43,39 @@ struct RateMeter {
   }
 };
 
+/// What a request changes outside the world: the loop's run state and pacing,
+/// the steps a paused run still has to take, and whether a stop was asked.
+struct Controls {
+  RunState& run;
+  Pace& pace;
+  std::int64_t step_budget = 0;
+  bool stop = false;
+};
+
+/// Applies a request: an order to the world, a command to the controls (and
+/// an area change to the world). Returns why it is refused, or empty. The
+/// one place a request takes effect, live and when a journal is replayed.
+std::string apply_request(sim::World& world, Controls& controls, const Request& r);
+
 class Session {
  public:
   /// A session over `world` and `bridge` (both outlive it); `run` and `pace`
-  /// are the loop's, changed by commands.
-  Session(sim::World& world, DdsBridge& bridge, RunState& run, Pace& pace) : world_(world), bridge_(bridge), run_(run), pace_(pace) {}
+  /// are the loop's, changed by commands. With a journal, every new request
+  /// is journaled before it is applied and answered; one that cannot be
+  /// journaled is refused with the reason.
+  Session(sim::World& world, DdsBridge& bridge, RunState& run, Pace& pace, JournalWriter* journal = nullptr)
+      : world_(world), bridge_(bridge), run_(run), pace_(pace), journal_(journal), controls_{run, pace} {}
+
+  /// After a resume: the answers given before the crash (a client repeating a
+  /// request whose reply it lost gets the same one) and a paused run's steps to go.
+  void restore(const std::vector<std::pair<Request, std::string>>& answers, std::int64_t step_budget);
 
   /// Takes every pending request and answers it; true if any came (the status changed).
   bool handle_requests();
   /// A client asked the run to stop.
   bool stop_requested() const { return stop_requested_; }
   /// Whether the simulation may take a step now (running, or paused with steps to go).
-  bool may_step() const { return !run_.paused || step_budget_ > 0; }
+  bool may_step() const { return !run_.paused || controls_.step_budget > 0; }
   /// A step was taken; true when it used the last of a paused run's step budget.
   bool stepped();
   /// After a stop whose reply went out before the server had matched every
@@ -68,14 +90,14 @@ class Session {
   };
   using Key = std::pair<std::string, std::uint64_t>;  // (client, request)
   void answer(const Request& r, const Key& key, bool accepted, const std::string& reason, const std::string& subject);
-  /// The command's effect, or the reason it is refused.
-  std::string apply_command(Request& r, const Key& key);
+  void remember(const Key& key, const Answer& a);
 
   sim::World& world_;
   DdsBridge& bridge_;
   RunState& run_;
   Pace& pace_;
-  std::int64_t step_budget_ = 0;  // steps to run while paused
+  JournalWriter* journal_;
+  Controls controls_;
   std::map<Key, Answer> answered_;  // the last 100 000 replies
   std::deque<Key> answered_order_;
   bool stop_requested_ = false;

@@ -122,7 +122,7 @@ idlc_generate(TARGET ros2_reference_types FILES
 add_executable(ros2_subscriber dds/ros2_subscriber.c)
 target_link_libraries(ros2_subscriber PRIVATE ros2_reference_types CycloneDDS::ddsc m)
 set(dds_domain 40)
-foreach(t stream order control bad_requests robustness record_replay ros2 stress)
+foreach(t stream order control bad_requests robustness record_replay ros2 stress journal)
   add_test(NAME dds.${t} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/dds/${t}_test.sh $<TARGET_FILE_DIR:autodrone-server> ${dds_domain}
            ${CMAKE_CURRENT_BINARY_DIR}/dds-${t} $<TARGET_FILE:ros2_subscriber>)
   set_tests_properties(dds.${t} PROPERTIES LABELS dds TIMEOUT 300
@@ -202,3 +202,11 @@ set_tests_properties(cli.sweep PROPERTIES LABELS small TIMEOUT 300)
 add_test(NAME slurm.sweep COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm/slurm_test.sh $<TARGET_FILE_DIR:autodrone-sweep> ${PROJECT_SOURCE_DIR}
          ${CMAKE_CURRENT_BINARY_DIR}/slurm)
 set_tests_properties(slurm.sweep PROPERTIES LABELS slurm TIMEOUT 300 SKIP_RETURN_CODE 77)
+
+# server: the journal and its replay.
+add_executable(server_tests server/journal_test.cpp)
+target_link_libraries(server_tests PRIVATE autodrone_server_core GTest::gtest_main autodrone_warnings)
+gtest_discover_tests(server_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS small)
+add_test(NAME cli.journal_kill COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/journal_kill_test.sh $<TARGET_FILE:autodrone-server> ${PROJECT_SOURCE_DIR}
+         ${CMAKE_CURRENT_BINARY_DIR}/journal-kill)
+set_tests_properties(cli.journal_kill PROPERTIES LABELS small TIMEOUT 120)

@@ -141,6 +141,7 @@ case "$cmd" in
     build/bin/autodrone-bench-memory --out build/bench
     build/bin/autodrone-bench-altitude --csv build/bench/altitude.csv
     build/bin/autodrone-bench-dds --out build/bench
+    build/bin/autodrone-bench-journal --dir build/bench
     bash bench/view_bench.sh build/bin build/bench
     ;;
   fuzz)

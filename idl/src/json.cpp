@@ -64,6 +64,7 @@ FIELDS(autodrone_msg_Status) {
   v("rejected", s.rejected); v("collisions", s.collisions); v("separation_losses", s.separation_losses);
   v("on_time_rate", s.on_time_rate); v("deliveries_per_hour", s.deliveries_per_hour); v("planner_p99_us", s.planner_p99_us);
   v("state_samples", s.state_samples); v("state_snapshots_skipped", s.state_snapshots_skipped); v("events_queued", s.events_queued);
+  v("resumed", s.resumed, kAdded); v("resumed_at", s.resumed_at, kAdded);
 }
 FIELDS(autodrone_msg_OrderRequest) {
   v("client_id", s.client_id); v("request_id", s.request_id); v("order_id", s.order_id); v("x", s.x); v("y", s.y);

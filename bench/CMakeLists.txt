@@ -8,6 +8,7 @@ target_link_libraries(autodrone-bench-sim PRIVATE autodrone::sim autodrone::draw
 # Streaming: links only the DDS side; runs the server and the city generator as processes.
 add_executable(autodrone-bench-dds dds_bench.cpp)
 target_link_libraries(autodrone-bench-dds PRIVATE autodrone::idl autodrone::draw CLI11::CLI11 autodrone_warnings)
+target_compile_definitions(autodrone-bench-dds PRIVATE AUTODRONE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(autodrone-bench-dds autodrone-server autodrone-bench-sim)
 # Memory per drone: links only the sim.
 add_executable(autodrone-bench-memory memory_bench.cpp)

@@ -71,7 +71,8 @@ double pct(std::vector<double> v, double q) {
 }
 
 // Subscriber mode: count DroneState for `seconds` after a 1 s warm-up.
-int subscribe(int domain, double seconds, const std::string& result) {
+int subscribe(int domain, double seconds, const std::string& result, const std::string& secure) {
+  if (!secure.empty()) dds::use_security(secure);
   dds::Participant p(static_cast<dds_domainid_t>(domain));
   dds::Topic<autodrone_msg_DroneState> t(p, autodrone_msg_DroneState_desc, dds::kDroneStateTopic);
   dds::Reader<autodrone_msg_DroneState> r(p, t, dds::qos_for(*dds::find_topic(dds::kDroneStateTopic)));
@@ -111,6 +112,7 @@ int subscribe(int domain, double seconds, const std::string& result) {
 }
 
 struct CaseResult {
+  std::string security = "none";  // none, auth (authentication + access control), encrypt (and encryption)
   int drones = 0, subscribers = 0;
   double rate_hz = 0, samples_per_s = 0, loss = 0, latency_p50_us = 0, latency_p99_us = 0, rtf_mean = 0, rtf_min = 0, snapshot_hz = 0;
   long skipped = 0;
@@ -134,8 +136,15 @@ int main(int argc, char** argv) {
   app.add_option("--out", out_dir, "directory for CSV and SVG");
   app.add_flag("--subscriber-mode", sub_mode, "(internal) run as one counting subscriber");
   app.add_option("--result", sub_result, "(internal) where the subscriber writes its counts");
+  std::vector<std::string> security{"none", "auth", "encrypt"};
+  std::vector<int> secure_counts{1000, 10000};
+  std::string secure_dir;
+  app.add_option("--security", security, "DDS Security modes: none, auth (authentication and access control), encrypt (and encryption)")
+      ->check(CLI::IsMember({"none", "auth", "encrypt"}));
+  app.add_option("--secure-drones", secure_counts, "fleet sizes of the secured runs (one subscriber each)");
+  app.add_option("--secure", secure_dir, "(internal) the subscriber's DDS Security set");
   CLI11_PARSE(app, argc, argv);
-  if (sub_mode) return subscribe(domain, seconds, sub_result);
+  if (sub_mode) return subscribe(domain, seconds, sub_result, secure_dir);
 
   // Everything this benchmark starts stays on loopback: the project's configuration.
   if (!std::getenv("CYCLONEDDS_URI")) setenv("CYCLONEDDS_URI", std::string(dds::loopback_config()).c_str(), 1);
@@ -163,18 +172,33 @@ int main(int argc, char** argv) {
 
   std::vector<CaseResult> results;
   int dom = domain;
-  for (int n : counts) {
+  for (const std::string& mode : security) {
+  // A development PKI a secured mode (tools/make_pki.sh): the server, and a viewer for every reader here.
+  const std::string pki = work + "/pki-" + mode;
+  if (mode != "none") {
+    if (wait_exit(spawn({"/bin/bash", AUTODRONE_SOURCE_DIR "/tools/make_pki.sh", pki, "--protection", mode == "auth" ? "none" : "encrypt", "--participants",
+                         "server viewer"},
+                        work + "/pki.txt")) != 0) {
+      std::fprintf(stderr, "autodrone-bench-dds: cannot make the PKI: %s\n", slurp(work + "/pki.txt").c_str());
+      return 1;
+    }
+    dds::use_security(pki + "/viewer");
+  } else {
+    dds::use_security("");
+  }
+  for (int n : mode == "none" ? counts : secure_counts) {
     const std::string scenario = work + "/city-" + std::to_string(n) + ".yaml";
     if (wait_exit(spawn({(bin / "autodrone-bench-sim").string(), "--drones", std::to_string(n), "--seconds", "3600", "--write-scenario", scenario},
                         work + "/write.txt")) != 0) {
       std::fprintf(stderr, "autodrone-bench-dds: cannot write the scenario: %s\n", slurp(work + "/write.txt").c_str());
       return 1;
     }
-    for (int subs : subscriber_counts) {
+    for (int subs : mode == "none" ? subscriber_counts : std::vector<int>{1}) {
       ++dom;
-      const pid_t server = spawn({(bin / "autodrone-server").string(), "--scenario", scenario, "--domain", std::to_string(dom), "--rate",
-                                  std::to_string(rate), "--speed", "1", "--quiet"},
-                                 work + "/server.txt");
+      std::vector<std::string> server_args{(bin / "autodrone-server").string(), "--scenario", scenario, "--domain", std::to_string(dom), "--rate",
+                                           std::to_string(rate), "--speed", "1", "--quiet"};
+      if (mode != "none") server_args.insert(server_args.end(), {"--secure", pki + "/server"});
+      const pid_t server = spawn(server_args, work + "/server.txt");
       // Wait for the server's first Status, then start the subscribers.
       dds::Participant p(static_cast<dds_domainid_t>(dom));
       dds::Topic<autodrone_msg_Status> st(p, autodrone_msg_Status_desc, dds::kStatusTopic);
@@ -190,10 +214,12 @@ int main(int argc, char** argv) {
         return 1;
       }
       std::vector<pid_t> sub_pids;
-      for (int k = 0; k < subs; ++k)
-        sub_pids.push_back(spawn({(bin / "autodrone-bench-dds").string(), "--subscriber-mode", "--domain", std::to_string(dom), "--seconds",
-                                  std::to_string(seconds), "--result", work + "/sub" + std::to_string(k) + ".json"},
-                                 work + "/sub" + std::to_string(k) + ".txt"));
+      for (int k = 0; k < subs; ++k) {
+        std::vector<std::string> sub_args{(bin / "autodrone-bench-dds").string(), "--subscriber-mode", "--domain", std::to_string(dom), "--seconds",
+                                          std::to_string(seconds), "--result", work + "/sub" + std::to_string(k) + ".json"};
+        if (mode != "none") sub_args.insert(sub_args.end(), {"--secure", pki + "/viewer"});
+        sub_pids.push_back(spawn(sub_args, work + "/sub" + std::to_string(k) + ".txt"));
+      }
       std::vector<double> rtf;
       std::uint64_t skipped0 = ~0ull, skipped1 = 0;
       double fleet = n;  // the drones the server really has (a base may not fit on the map)
@@ -211,6 +237,7 @@ int main(int argc, char** argv) {
       kill(server, SIGTERM);
       wait_exit(server);
       CaseResult r;
+      r.security = mode;
       r.drones = n;
       r.subscribers = subs;
       r.rate_hz = rate;
@@ -239,27 +266,31 @@ int main(int argc, char** argv) {
       r.snapshot_hz = wall > 0 ? snapshots / subs / wall : 0;
       r.skipped = static_cast<long>(skipped1 - (skipped0 == ~0ull ? 0 : skipped0));
       results.push_back(r);
-      std::printf("%6d drones at %.0f Hz to %d subscriber(s): %8.0f samples/s delivered in all, loss %.3f %%, latency p50 %.0f us p99 %.0f us, "
+      std::printf("%-8s %6d drones at %.0f Hz to %d subscriber(s): %8.0f samples/s delivered in all, loss %.3f %%, latency p50 %.0f us p99 %.0f us, "
                   "snapshots %.1f Hz (skipped %ld), real-time factor mean %.2f min %.2f\n",
-                  n, rate, subs, r.samples_per_s, 100 * r.loss, r.latency_p50_us, r.latency_p99_us, r.snapshot_hz, r.skipped, r.rtf_mean, r.rtf_min);
+                  mode == "none" ? "plain" : mode == "auth" ? "auth+ac" : "encrypt", n, rate, subs, r.samples_per_s, 100 * r.loss, r.latency_p50_us,
+                  r.latency_p99_us, r.snapshot_hz, r.skipped, r.rtf_mean, r.rtf_min);
     }
   }
+  }
+  dds::use_security("");
   std::ofstream csv(out_dir + "/dds.csv");
-  csv << "drones,rate_hz,subscribers,samples_per_s,loss,latency_p50_us,latency_p99_us,snapshot_hz,snapshots_skipped,rtf_mean,rtf_min,ddsperf_ceiling_ks\n";
+  csv << "security,drones,rate_hz,subscribers,samples_per_s,loss,latency_p50_us,latency_p99_us,snapshot_hz,snapshots_skipped,rtf_mean,rtf_min,ddsperf_ceiling_ks\n";
   for (const CaseResult& r : results)
-    csv << r.drones << "," << r.rate_hz << "," << r.subscribers << "," << r.samples_per_s << "," << r.loss << "," << r.latency_p50_us << ","
+    csv << r.security << "," << r.drones << "," << r.rate_hz << "," << r.subscribers << "," << r.samples_per_s << "," << r.loss << "," << r.latency_p50_us << ","
         << r.latency_p99_us << "," << r.snapshot_hz << "," << r.skipped << "," << r.rtf_mean << "," << r.rtf_min << "," << ceiling_ks << "\n";
   // Bars: delivered samples/s per case, against the ddsperf ceiling.
-  draw::Canvas canvas(600, 340);
+  draw::Canvas canvas(820, 340);
   draw::ChartDef chart;
   chart.x_label = "DroneState samples/s delivered (all subscribers), at " + draw::tick_label(rate) + " Hz, sim at real time";
   for (const CaseResult& r : results) {
     char note[64];
     std::snprintf(note, sizeof note, "loss %.2f %%, x%.2f", 100 * r.loss, r.rtf_mean);
-    chart.bars.push_back({std::to_string(r.drones) + " x " + std::to_string(r.subscribers) + " sub", note, r.samples_per_s, draw::palette(0)});
+    chart.bars.push_back({std::to_string(r.drones) + " x " + std::to_string(r.subscribers) + (r.security == "none" ? "" : " " + r.security), note,
+                          r.samples_per_s, draw::palette(r.security == "none" ? 0 : r.security == "auth" ? 1 : 3)});
   }
   chart.references = {{ceiling_ks * 1000, "ddsperf ceiling, reliable 64 B"}};
-  draw::draw_chart(canvas, chart, 0, 0, 600, 340);
+  draw::draw_chart(canvas, chart, 0, 0, 820, 340);
   draw::write_plot(canvas, out_dir + "/dds");
   std::printf("wrote %s/{dds.csv,dds.svg,dds.png}\n", out_dir.c_str());
   return 0;

@@ -3,6 +3,7 @@
 //   add-obstacle X,Y X,Y X,Y ... [--height H] | remove-obstacle X,Y X,Y X,Y ...
 // Any other word is sent as it is, for the server to judge.
 // Exit 0 if accepted, 1 if rejected or no answer, 2 on a usage error.
+#include "autodrone/dds/secure_option.hpp"
 #include "common.hpp"
 
 #include <vector>
@@ -18,6 +19,7 @@ int main(int argc, char** argv) {
   app.add_option("args", args, "the command's arguments");
   app.add_option("--height", height, "obstacle height, m (add-obstacle)");
   app.add_option("--domain", domain, "DDS domain id")->check(CLI::Range(0, 232));
+  autodrone::dds::add_secure_option(app);
   app.add_option("--timeout", timeout, "seconds to wait for the server")->check(CLI::PositiveNumber);
   if (const int rc = parse_command_line(app, argc, argv); rc >= 0) return rc;
 

@@ -1,6 +1,7 @@
 // autodrone-echo TOPIC: prints samples as JSON lines, like `ros2 topic echo`.
 // Exit 0 once --count samples arrived (or at --timeout / Ctrl-C if any did),
 // 1 if none arrived, 2 on a usage error.
+#include "autodrone/dds/secure_option.hpp"
 #include "common.hpp"
 
 
@@ -12,6 +13,7 @@ int main(int argc, char** argv) {
   double timeout = 0;
   app.add_option("topic", topic, "topic: world, drone_state, obstacle_state, plan, event, status, reply, map, drones/poses, clock, order_request, command_request (or its DDS name)")->required();
   app.add_option("--domain", domain, "DDS domain id")->check(CLI::Range(0, 232));
+  autodrone::dds::add_secure_option(app);
   app.add_option("--count", count, "exit after this many samples")->check(CLI::PositiveNumber);
   app.add_option("--timeout", timeout, "give up after this many seconds")->check(CLI::PositiveNumber);
   if (const int rc = parse_command_line(app, argc, argv); rc >= 0) return rc;

@@ -1,5 +1,6 @@
 // autodrone-order --to X,Y[,Z]: submits a delivery order and prints the server's
 // reply. Exit 0 if accepted, 1 if rejected or no answer, 2 on a usage error.
+#include "autodrone/dds/secure_option.hpp"
 #include "common.hpp"
 
 int main(int argc, char** argv) {
@@ -14,6 +15,7 @@ int main(int argc, char** argv) {
   app.add_option("--deadline", deadline, "deadline, absolute sim time in s");
   app.add_option("--priority", priority, "priority (higher first)");
   app.add_option("--domain", domain, "DDS domain id")->check(CLI::Range(0, 232));
+  autodrone::dds::add_secure_option(app);
   app.add_option("--timeout", timeout, "seconds to wait for the server")->check(CLI::PositiveNumber);
   if (const int rc = parse_command_line(app, argc, argv); rc >= 0) return rc;
   double x = 0, y = 0;

@@ -5,6 +5,7 @@
 //          log times are the receive times, publish times the writers' source timestamps (ns since the epoch).
 // The format follows FILE's extension (.mcap or anything else) unless --format says.
 // Stops after --duration s or on Ctrl-C. Exit 0 if anything was recorded, 1 if nothing arrived, 2 on a usage error.
+#include "autodrone/dds/secure_option.hpp"
 #include "common.hpp"
 
 #include "autodrone/mcap/mcap.hpp"
@@ -48,6 +49,7 @@ int main(int argc, char** argv) {
   app.add_option("--format", format, "jsonl or mcap (default: by FILE's extension)")->check(CLI::IsMember({"jsonl", "mcap"}));
   app.add_option("--duration", duration, "seconds to record (default: until Ctrl-C)")->check(CLI::PositiveNumber);
   app.add_option("--domain", domain, "DDS domain id")->check(CLI::Range(0, 232));
+  autodrone::dds::add_secure_option(app);
   if (const int rc = parse_command_line(app, argc, argv); rc >= 0) return rc;
   if (format.empty()) format = std::filesystem::path(file).extension() == ".mcap" ? "mcap" : "jsonl";
   const bool mcap = format == "mcap";

@@ -4,6 +4,7 @@
 // difference. Clients' requests in the recording are not replayed
 // (they would reach a live server) unless --requests is given.
 // Exit 0 when done, 1 on a DDS failure, 2 on a usage error or a bad file.
+#include "autodrone/dds/secure_option.hpp"
 #include "common.hpp"
 
 #include "autodrone/mcap/mcap.hpp"
@@ -71,6 +72,7 @@ int main(int argc, char** argv) {
   app.add_option("--speed", speed, "replay speed factor")->check(CLI::Range(1e-3, 1e6));
   app.add_option("--wait", wait, "seconds to wait for subscribers to match before publishing")->check(CLI::NonNegativeNumber);
   app.add_option("--domain", domain, "DDS domain id")->check(CLI::Range(0, 232));
+  autodrone::dds::add_secure_option(app);
   app.add_flag("--requests", requests, "also replay the clients' order and command requests");
   if (const int rc = parse_command_line(app, argc, argv); rc >= 0) return rc;
 

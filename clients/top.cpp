@@ -2,6 +2,7 @@
 // phase, orders, the real-time factor and the latest events. Refreshes once a
 // second; --iterations N stops after N refreshes. Exit 0 if a Status arrived,
 // 1 if none did, 2 on a usage error.
+#include "autodrone/dds/secure_option.hpp"
 #include "common.hpp"
 
 #include <unistd.h>
@@ -14,6 +15,7 @@ int main(int argc, char** argv) {
   CLI::App app{"Live summary of an AutoDrone server"};
   int domain = 0, iterations = 0, events_shown = 10;
   app.add_option("--domain", domain, "DDS domain id")->check(CLI::Range(0, 232));
+  autodrone::dds::add_secure_option(app);
   app.add_option("--iterations", iterations, "refreshes before exiting (default: until Ctrl-C)")->check(CLI::PositiveNumber);
   app.add_option("--events", events_shown, "latest events shown")->check(CLI::NonNegativeNumber);
   if (const int rc = parse_command_line(app, argc, argv); rc >= 0) return rc;

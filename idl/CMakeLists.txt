@@ -17,6 +17,10 @@ target_include_directories(autodrone_idl PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/incl
 target_include_directories(autodrone_idl PUBLIC ${CMAKE_CURRENT_BINARY_DIR})
 target_link_libraries(autodrone_idl PUBLIC CycloneDDS::ddsc nlohmann_json::nlohmann_json PRIVATE autodrone_idl_types autodrone_warnings)
 target_compile_definitions(autodrone_idl PUBLIC AUTODRONE_DDS_CONFIG_FILE="${CMAKE_CURRENT_SOURCE_DIR}/cyclonedds.xml")
+# Cyclone's DDS Security plugins (Debian installs them beside libddsc, in a folder of their own).
+find_file(AUTODRONE_DDS_SECURITY_AUTH libdds_security_auth.so PATHS /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/libddsc0debian /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE} /usr/lib /usr/local/lib REQUIRED)
+get_filename_component(AUTODRONE_DDS_SECURITY_PLUGINS ${AUTODRONE_DDS_SECURITY_AUTH} DIRECTORY)
+target_compile_definitions(autodrone_idl PRIVATE AUTODRONE_DDS_SECURITY_PLUGINS="${AUTODRONE_DDS_SECURITY_PLUGINS}")
 
 # MCAP recordings (rosbag2, Foxglove): written and read without DDS, so that
 # autodrone-render can read them too. CRCs from zlib.

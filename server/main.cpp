@@ -3,6 +3,7 @@
 // between steps (session.hpp). Exit 0 if the scenario's expect: holds or the
 // run was interrupted (a signal or a stop command: expect is then not
 // judged), 1 if it does not hold, 2 on bad input or a DDS failure.
+#include "autodrone/dds/secure_option.hpp"
 #include "dds_bridge.hpp"
 #include "journal.hpp"
 #include "report.hpp"
@@ -55,6 +56,7 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"always", "none"}));
   app.add_flag("--no-dds", no_dds, "run headless, without DDS");
   app.add_option("--domain", domain, "DDS domain id (0..232)")->check(CLI::Range(0, 232));
+  autodrone::dds::add_secure_option(app);
   app.add_option("--rate", rate, "DroneState rate, Hz of sim time (at most this often per wall second)")->check(CLI::Range(0.01, 1000.0));
   auto* fast_opt = app.add_flag("--fast", fast, "run as fast as possible (no real-time pacing)");
   app.add_option("--speed", speed, "real-time factor to pace at")->check(CLI::Range(1e-3, 1e6))->excludes(fast_opt);

@@ -122,7 +122,7 @@ idlc_generate(TARGET ros2_reference_types FILES
 add_executable(ros2_subscriber dds/ros2_subscriber.c)
 target_link_libraries(ros2_subscriber PRIVATE ros2_reference_types CycloneDDS::ddsc m)
 set(dds_domain 40)
-foreach(t stream order control bad_requests robustness record_replay ros2 stress journal)
+foreach(t stream order control bad_requests robustness record_replay ros2 stress journal security)
   add_test(NAME dds.${t} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/dds/${t}_test.sh $<TARGET_FILE_DIR:autodrone-server> ${dds_domain}
            ${CMAKE_CURRENT_BINARY_DIR}/dds-${t} $<TARGET_FILE:ros2_subscriber>)
   set_tests_properties(dds.${t} PROPERTIES LABELS dds TIMEOUT 300

@@ -9,7 +9,7 @@ cd "$(dirname "$0")/.."
 
 # What the build uses, and nothing else (CMakeLists.txt finds each).
 PACKAGES=(cmake ninja-build g++ libeigen3-dev libbox2d-dev cyclonedds-dev cyclonedds-tools
-          libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libgtest-dev libstb-dev libboost-dev)
+          libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libgtest-dev libstb-dev libboost-dev openssl)
 # The browser tests: Debian's chromium, and Node.js with npm for playwright-core.
 BROWSER_PACKAGES=(chromium nodejs)
 # The sweep test on a real Slurm: slurmctld, slurmd and the client commands, and munge.

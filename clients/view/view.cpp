@@ -4,6 +4,7 @@
 // --fps, and turns the page's clicks into orders and commands, as
 // autodrone-order and autodrone-ctl send them. Exit 0 on Ctrl-C or SIGTERM,
 // 1 if DDS fails, 2 on a usage error or a port it cannot listen on.
+#include "autodrone/dds/secure_option.hpp"
 #include "../common.hpp"
 #include "frame.hpp"
 #include "web_server.hpp"
@@ -84,6 +85,7 @@ int main(int argc, char** argv) {
   double fps = 20;
   app.add_option("--port", port, "HTTP port on 127.0.0.1 (0: any free port)")->check(CLI::Range(0, 65535));
   app.add_option("--domain", domain, "DDS domain id")->check(CLI::Range(0, 232));
+  autodrone::dds::add_secure_option(app);
   app.add_option("--fps", fps, "frames a second sent to each browser (at most)")->check(CLI::Range(1.0, 120.0));
   if (const int rc = parse_command_line(app, argc, argv); rc >= 0) return rc;
   install_stop_signals();
@@ -115,8 +117,7 @@ int main(int argc, char** argv) {
     std::map<std::string, std::unique_ptr<AnyTopic>> topics;
     std::map<std::string, std::unique_ptr<AnyReader>> readers;
     dds::WaitSet ws(p);
-    for (const char* name : {dds::kWorldTopic, dds::kObstacleStateTopic, dds::kPlanTopic, dds::kEventTopic, dds::kStatusTopic, dds::kReplyTopic,
-                             dds::kOrderRequestTopic, dds::kCommandRequestTopic})
+    for (const char* name : {dds::kWorldTopic, dds::kObstacleStateTopic, dds::kPlanTopic, dds::kEventTopic, dds::kStatusTopic, dds::kReplyTopic})
       topics[name] = std::make_unique<AnyTopic>(p, *dds::find_topic(name));
     // DroneState is the bulk of the traffic (every drone at --rate): read it
     // typed, straight into the frame, and as JSON only for the drones followed.
@@ -127,7 +128,19 @@ int main(int argc, char** argv) {
       readers[name] = std::make_unique<AnyReader>(p, *topics[name]);
       ws.add(readers[name]->get());
     }
-    AnyWriter orders_out(p, *topics[dds::kOrderRequestTopic]), commands_out(p, *topics[dds::kCommandRequestTopic]);
+    // A view whose --secure identity may not order or command (a viewer's)
+    // still shows everything; its page's requests are refused with the reason.
+    std::unique_ptr<AnyWriter> orders_out, commands_out;
+    std::string read_only;
+    try {
+      for (const char* name : {dds::kOrderRequestTopic, dds::kCommandRequestTopic}) topics[name] = std::make_unique<AnyTopic>(p, *dds::find_topic(name));
+      orders_out = std::make_unique<AnyWriter>(p, *topics[dds::kOrderRequestTopic]);
+      commands_out = std::make_unique<AnyWriter>(p, *topics[dds::kCommandRequestTopic]);
+    } catch (const dds::Error& e) {
+      if (e.code() != DDS_RETCODE_NOT_ALLOWED_BY_SECURITY) throw;
+      read_only = std::string("this view may not order or command: ") + e.what();
+      std::fprintf(stderr, "autodrone-view: %s\n", read_only.c_str());
+    }
     const std::string client_id = make_client_id("autodrone-view");
     std::uint64_t next_request = 1;
     std::map<std::uint64_t, Pending> pending;
@@ -247,13 +260,14 @@ int main(int argc, char** argv) {
         } catch (const std::invalid_argument& e) {
           why = e.what();
         }
+        if (why.empty() && !read_only.empty()) why = read_only;
         if (!why.empty()) {
           send_reply(s, in.value("op", ""), false, why, in.value("op", ""));
           continue;
         }
         req.session = s;
         req.first = req.last = std::chrono::steady_clock::now();
-        (req.order ? orders_out : commands_out).write(req.sample);
+        (req.order ? *orders_out : *commands_out).write(req.sample);
         pending[next_request++] = std::move(req);
       }
       const auto now = std::chrono::steady_clock::now();
@@ -264,7 +278,7 @@ int main(int argc, char** argv) {
           continue;
         }
         if (now - it->second.last > 1s) {
-          (it->second.order ? orders_out : commands_out).write(it->second.sample);
+          (it->second.order ? *orders_out : *commands_out).write(it->second.sample);
           it->second.last = now;
         }
         ++it;

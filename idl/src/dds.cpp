@@ -1,5 +1,7 @@
 #include "autodrone/dds/dds.hpp"
 
+#include <filesystem>
+
 #include <algorithm>
 #include <cstdlib>
 #include <mutex>
@@ -9,6 +11,8 @@
 namespace autodrone::dds {
 
 dds_return_t check(dds_return_t rc, std::string_view what) {
+  if (rc == DDS_RETCODE_NOT_ALLOWED_BY_SECURITY)
+    throw Error(std::string(what) + ": " + dds_strretcode(rc) + " (the permissions of this participant's --secure set do not grant it)", rc);
   if (rc < 0) throw Error(std::string(what) + ": " + dds_strretcode(rc), rc);
   return rc;
 }
@@ -63,6 +67,27 @@ std::mutex domains_mutex;
 std::set<dds_domainid_t> domains_created;
 }  // namespace
 
+namespace {
+std::string& security_folder() {
+  static std::string dir;
+  return dir;
+}
+}  // namespace
+
+void use_security(const std::string& dir) {
+  namespace fs = std::filesystem;
+  if (dir.empty()) {
+    security_folder().clear();
+    return;
+  }
+  if (!fs::is_directory(dir)) throw Error("--secure " + dir + ": not a folder (make one with: bash tools/autodrone.sh pki OUT)", DDS_RETCODE_BAD_PARAMETER);
+  for (const char* f : kSecurityFiles)
+    if (!fs::is_regular_file(fs::path(dir) / f)) throw Error("--secure " + dir + ": " + f + " is missing (a set holds identity_ca.pem, permissions_ca.pem, governance.p7s, permissions.p7s, cert.pem, key.pem)", DDS_RETCODE_BAD_PARAMETER);
+  security_folder() = fs::absolute(dir).lexically_normal().string();
+}
+
+const std::string& security_dir() { return security_folder(); }
+
 Participant::Participant(dds_domainid_t domain, std::string_view extra_config) {
   if (domain > 232) throw Error("domain " + std::to_string(domain) + ": must be 0..232", DDS_RETCODE_BAD_PARAMETER);
   const char* uri = std::getenv("CYCLONEDDS_URI");
@@ -78,7 +103,31 @@ Participant::Participant(dds_domainid_t domain, std::string_view extra_config) {
       domains_created.insert(domain);
     }
   }
-  participant_ = Entity(check(dds_create_participant(domain, nullptr, nullptr), "dds_create_participant on domain " + std::to_string(domain)));
+  const std::string& sec = security_folder();
+  if (sec.empty()) {
+    participant_ = Entity(check(dds_create_participant(domain, nullptr, nullptr), "dds_create_participant on domain " + std::to_string(domain)));
+    return;
+  }
+  // The security plugins and this participant's set, as QoS properties.
+  Qos qos;
+  auto file = [&](const char* f) { return "file:" + sec + "/" + f; };
+  const std::string plugins = AUTODRONE_DDS_SECURITY_PLUGINS;
+  const std::pair<const char*, std::string> props[] = {
+      {"dds.sec.auth.library.path", plugins + "/libdds_security_auth.so"}, {"dds.sec.auth.library.init", "init_authentication"},
+      {"dds.sec.auth.library.finalize", "finalize_authentication"},       {"dds.sec.crypto.library.path", plugins + "/libdds_security_crypto.so"},
+      {"dds.sec.crypto.library.init", "init_crypto"},                     {"dds.sec.crypto.library.finalize", "finalize_crypto"},
+      {"dds.sec.access.library.path", plugins + "/libdds_security_ac.so"}, {"dds.sec.access.library.init", "init_access_control"},
+      {"dds.sec.access.library.finalize", "finalize_access_control"},     {"dds.sec.auth.identity_ca", file("identity_ca.pem")},
+      {"dds.sec.auth.identity_certificate", file("cert.pem")},            {"dds.sec.auth.private_key", file("key.pem")},
+      {"dds.sec.access.permissions_ca", file("permissions_ca.pem")},      {"dds.sec.access.governance", file("governance.p7s")},
+      {"dds.sec.access.permissions", file("permissions.p7s")}};
+  for (const auto& [name, value] : props) dds_qset_prop(qos.get(), name, value.c_str());
+  const dds_entity_t p = dds_create_participant(domain, qos.get(), nullptr);
+  if (p < 0)
+    throw Error("dds_create_participant on domain " + std::to_string(domain) + " with DDS Security from " + sec + ": " + dds_strretcode(p) +
+                    " (the set was refused: a certificate not signed by its CA, a signature that does not verify, or permissions for another subject)",
+                p);
+  participant_ = Entity(p);
 }
 
 WaitSet::WaitSet(const Participant& p) : waitset_(check(dds_create_waitset(p.get()), "dds_create_waitset")) {}

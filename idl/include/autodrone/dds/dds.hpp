@@ -86,6 +86,20 @@ class Qos {
   dds_qos_t* q_;
 };
 
+/// The six files of one participant's DDS Security set (the OMG DDS Security
+/// plugins Cyclone ships: authentication, access control, cryptography).
+inline constexpr const char* kSecurityFiles[] = {"identity_ca.pem", "permissions_ca.pem", "governance.p7s", "permissions.p7s", "cert.pem", "key.pem"};
+
+/// Makes every Participant this process creates from now on authenticate as
+/// the participant whose set is in `dir` (`--secure DIR`): its certificate and
+/// key, signed governance and permissions, and the two CAs. Throws Error
+/// naming the first file that is missing. Process-wide (a program is one
+/// identity); participants made before keep theirs. An empty `dir` ends it.
+void use_security(const std::string& dir);
+
+/// The folder given to use_security, or empty when unsecured.
+const std::string& security_dir();
+
 /// A participant on `domain` (0..232). When CYCLONEDDS_URI is unset the domain
 /// is created with the loopback configuration, so traffic stays on 127.0.0.1.
 /// `extra_config`, an XML fragment, is applied on top of either (the server

@@ -125,10 +125,17 @@ JournalWriter::~JournalWriter() {
 
 void JournalWriter::write_line(const std::string& text, bool sync) {
   const std::string line = text + "\n";
+  const off_t start = ::lseek(fd_, 0, SEEK_CUR);
   for (std::size_t done = 0; done < line.size();) {
     const ssize_t n = ::write(fd_, line.data() + done, line.size() - done);
     if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) throw JournalError(system_error(file_, "write"));
+    if (n <= 0) {
+      // A full disk can take part of a record: cut it off again, so that the
+      // journal stays whole records and a later write starts on a fresh line.
+      const std::string why = system_error(file_, "write");
+      if (start >= 0 && ::ftruncate(fd_, start) == 0) (void)::lseek(fd_, start, SEEK_SET);
+      throw JournalError(why);
+    }
     done += static_cast<std::size_t>(n);
   }
   ++records_;

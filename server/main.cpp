@@ -163,7 +163,8 @@ int main(int argc, char** argv) {
                       {"orders", rep.orders}, {"replay_wall_s", seconds_since(r0)}};
     if (!prior->cut.empty()) resumed_report["cut"] = prior->cut;
   }
-  bool journal_failed = false;
+  bool journal_failed = false, journal_failing = false;  // the journal failed at some point; is failing now
+  bool held_step = false, mark_hash = false;  // a step whose mark is not written yet; whether that mark carries the hash
   double last_mark_wall = -1e300;
   std::signal(SIGINT, on_signal), std::signal(SIGTERM, on_signal);
   const bool tty = isatty(STDERR_FILENO) && !quiet;
@@ -177,36 +178,47 @@ int main(int argc, char** argv) {
     while (!g_signalled && !done()) {
       bool status_changed = session && session->handle_requests();
       if (session && session->stop_requested()) break;
-      if (!session || session->may_step()) {
-        const auto due = pace.due(world.time());
-        if (run.speed > 0 && !run.paused && due > Clock::now()) {
-          // Ahead of the wall clock: wait, but wake for requests.
-          if (bridge) bridge->wait_for_requests(std::clamp<Clock::duration>(due - Clock::now(), Clock::duration::zero(), std::chrono::milliseconds(20)));
-          else std::this_thread::sleep_until(due);
-          if (due > Clock::now()) continue;
-        }
-        world.step();
-        if (session && session->stepped()) status_changed = true;
-        events_emitted += world.step_events().size();
-        if (journal && !journal_failed) {
+      if (held_step || !session || session->may_step()) {
+        if (!held_step) {
+          const auto due = pace.due(world.time());
+          if (run.speed > 0 && !run.paused && due > Clock::now()) {
+            // Ahead of the wall clock: wait, but wake for requests.
+            if (bridge) bridge->wait_for_requests(std::clamp<Clock::duration>(due - Clock::now(), Clock::duration::zero(), std::chrono::milliseconds(20)));
+            else std::this_thread::sleep_until(due);
+            if (due > Clock::now()) continue;
+          }
+          world.step();
+          if (session && session->stepped()) status_changed = true;
+          events_emitted += world.step_events().size();
           // How far the run got, before anyone sees this step's events: a
           // resume replays to here and repeats none of them. A hash once a
           // wall second checks the replay.
-          const double wall = seconds_since(t0);
-          const bool tick = wall - last_mark_wall >= 1.0;
-          if (tick || !world.step_events().empty()) {
-            try {
-              journal->mark(world.steps(), world.time(), events_emitted, tick ? world.state_hash() : 0);
-              if (tick) last_mark_wall = wall;
-            } catch (const server::JournalError& e) {
-              std::cerr << "\nautodrone-server: journal: " << e.what() << ": no more marks (requests are refused while it cannot be written)\n";
-              journal_failed = true;
-            }
+          mark_hash = seconds_since(t0) - last_mark_wall >= 1.0;
+          held_step = journal && (mark_hash || !world.step_events().empty());
+        }
+        bool output = true;
+        if (held_step) {
+          try {
+            journal->mark(world.steps(), world.time(), events_emitted, mark_hash ? world.state_hash() : 0);
+            if (mark_hash) last_mark_wall = seconds_since(t0);
+            if (journal_failing) std::cerr << "\nautodrone-server: journal: writable again at t = " << world.time() << " s; the run goes on\n";
+            journal_failing = held_step = false;
+          } catch (const server::JournalError& e) {
+            // Not a step further, and this one's events held back, until the
+            // mark is written: a resume must never repeat what clients saw.
+            if (!journal_failing)
+              std::cerr << "\nautodrone-server: journal: " << e.what() << ": the run waits until it can be written (requests are refused meanwhile)\n";
+            journal_failed = journal_failing = true;
+            output = false;
+            if (bridge) bridge->wait_for_requests(std::chrono::milliseconds(100));
+            else std::this_thread::sleep_for(std::chrono::milliseconds(100));
           }
         }
-        for (const sim::Event& e : world.step_events()) events << sim::to_json_line(e) << '\n';
-        if (tracer) tracer->add(world, world.step_events());
-        if (bridge) bridge->after_step(seconds_since(t0));
+        if (output) {
+          for (const sim::Event& e : world.step_events()) events << sim::to_json_line(e) << '\n';
+          if (tracer) tracer->add(world, world.step_events());
+          if (bridge) bridge->after_step(seconds_since(t0));
+        }
       } else {
         bridge->after_step(seconds_since(t0));  // keeps state flowing to late joiners while paused
         bridge->wait_for_requests(std::chrono::milliseconds(20));
@@ -229,6 +241,12 @@ int main(int argc, char** argv) {
     return 2;
   }
   if (tty) std::fprintf(stderr, "\n");
+  // An event log that could not be written whole (a full disk) is said to be cut, never passed off as whole.
+  bool events_cut = false;
+  if (!events_path.empty() && !(events.flush())) {
+    events_cut = true;
+    std::cerr << "autodrone-server: " << events_path << ": cannot write the event log (" << std::strerror(errno) << "): it is cut\n";
+  }
   run.finished = true;
   try {  // a failure while closing loses no result: the report is still written
     if (session) session->linger_after_stop(g_signalled);
@@ -245,6 +263,7 @@ int main(int argc, char** argv) {
   const auto failed = server::judge(world, m, end);
   nlohmann::json report = server::make_report(world, m, end, failed);
   report["resumed"] = resumed_report;
+  if (events_cut) report["events_cut"] = true;
   if (journal) report["journal"] = {{"file", journal->file().string()}, {"records", journal->records()}, {"syncs", journal->syncs()},
                                     {"sync", journal_sync}, {"failed", journal_failed}};
   if (!report_path.empty()) {
@@ -270,5 +289,6 @@ int main(int argc, char** argv) {
   }
   std::printf("%s\n", server::summary_line(world, m, end).c_str());
   for (const std::string& f : failed) std::printf("expect failed: %s\n", f.c_str());
+  if (events_cut) return 2;
   return failed.empty() ? 0 : 1;
 }

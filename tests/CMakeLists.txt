@@ -122,13 +122,14 @@ idlc_generate(TARGET ros2_reference_types FILES
 add_executable(ros2_subscriber dds/ros2_subscriber.c)
 target_link_libraries(ros2_subscriber PRIVATE ros2_reference_types CycloneDDS::ddsc m)
 set(dds_domain 40)
-foreach(t stream order control bad_requests robustness record_replay ros2 stress journal security)
+foreach(t stream order control bad_requests robustness record_replay ros2 stress journal security disk_full)
   add_test(NAME dds.${t} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/dds/${t}_test.sh $<TARGET_FILE_DIR:autodrone-server> ${dds_domain}
            ${CMAKE_CURRENT_BINARY_DIR}/dds-${t} $<TARGET_FILE:ros2_subscriber>)
   set_tests_properties(dds.${t} PROPERTIES LABELS dds TIMEOUT 300
                        ENVIRONMENT "CYCLONEDDS_URI=file://${PROJECT_SOURCE_DIR}/idl/cyclonedds.xml")
   math(EXPR dds_domain "${dds_domain} + 1")
 endforeach()
+set_tests_properties(dds.disk_full PROPERTIES SKIP_RETURN_CODE 77)
 # They check the real-time factor: alone on the machine, never beside a long scenario.
 set_tests_properties(dds.control dds.stress PROPERTIES RUN_SERIAL ON)
 # The stress run measures the pace at 40x: under ASan it would measure ASan.

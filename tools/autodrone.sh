@@ -4,6 +4,7 @@
 #   tools/autodrone.sh test   install what is missing, build (CI preset), run every test
 #   tools/autodrone.sh bench  install, build, run the benchmarks (figures, CSV, SVG in build/bench/)
 #   tools/autodrone.sh fuzz [SECONDS]  build the libFuzzer targets with clang and run each for SECONDS (default 3600)
+#   tools/autodrone.sh pki OUT [--protection encrypt|sign|none]  a development DDS Security PKI (tools/make_pki.sh)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -147,8 +148,12 @@ case "$cmd" in
   fuzz)
     fuzz "${2:-3600}"
     ;;
+  pki)
+    command -v openssl >/dev/null || install_missing openssl
+    bash tools/make_pki.sh "${2:?usage: tools/autodrone.sh pki OUT [--protection encrypt|sign|none]}" "${@:3}"
+    ;;
   *)
-    echo "usage: tools/autodrone.sh run|test|bench|fuzz [SECONDS]" >&2
+    echo "usage: tools/autodrone.sh run|test|bench|fuzz [SECONDS]|pki OUT" >&2
     exit 2
     ;;
 esac

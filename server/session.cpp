@@ -32,6 +32,8 @@ void Session::restore(const std::vector<std::pair<Request, std::string>>& answer
 std::string apply_request(sim::World& world, Controls& c, const Request& r) {
   // Orders and areas are checked by the world; the commands' own arguments here.
   if (r.client_id.empty()) return "client_id is empty";
+  // 0 is what a sample that left the field out carries (a shorter type, say).
+  if (r.request_id == 0) return "request_id must be 1 or more (number a client's requests from 1)";
   if (r.is_order) {
     const sim::SubmitResult res = world.submit(r.order);
     return res.accepted ? std::string() : res.reason;

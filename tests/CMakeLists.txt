@@ -119,6 +119,12 @@ idlc_generate(TARGET ros2_reference_types FILES
   ${CMAKE_CURRENT_SOURCE_DIR}/dds/ros2_reference/Nav.idl
   ${CMAKE_CURRENT_SOURCE_DIR}/dds/ros2_reference/Clock.idl
   INCLUDES ${CMAKE_CURRENT_SOURCE_DIR}/dds/ros2_reference)
+# Fault injection for dds.faults: churn, a flood of malformed requests, a reader that never reads.
+add_executable(fault_client dds/fault_client.cpp)
+target_link_libraries(fault_client PRIVATE autodrone::idl autodrone_warnings)
+idlc_generate(TARGET wrong_types FILES ${CMAKE_CURRENT_SOURCE_DIR}/dds/wrong_types/wrong_types.idl)
+add_executable(wrong_types_client dds/wrong_types/wrong_types_client.c)
+target_link_libraries(wrong_types_client PRIVATE wrong_types CycloneDDS::ddsc)
 add_executable(ros2_subscriber dds/ros2_subscriber.c)
 target_link_libraries(ros2_subscriber PRIVATE ros2_reference_types CycloneDDS::ddsc m)
 set(dds_domain 40)
@@ -130,6 +136,10 @@ foreach(t stream order control bad_requests robustness record_replay ros2 stress
   math(EXPR dds_domain "${dds_domain} + 1")
 endforeach()
 set_tests_properties(dds.disk_full PROPERTIES SKIP_RETURN_CODE 77)
+add_test(NAME dds.faults COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/dds/faults_test.sh $<TARGET_FILE_DIR:autodrone-server> ${dds_domain}
+         ${CMAKE_CURRENT_BINARY_DIR}/dds-faults $<TARGET_FILE:fault_client> $<TARGET_FILE:wrong_types_client>)
+set_tests_properties(dds.faults PROPERTIES LABELS dds TIMEOUT 300 ENVIRONMENT "CYCLONEDDS_URI=file://${PROJECT_SOURCE_DIR}/idl/cyclonedds.xml")
+math(EXPR dds_domain "${dds_domain} + 1")
 # They check the real-time factor: alone on the machine, never beside a long scenario.
 set_tests_properties(dds.control dds.stress PROPERTIES RUN_SERIAL ON)
 # The stress run measures the pace at 40x: under ASan it would measure ASan.

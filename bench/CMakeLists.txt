@@ -20,3 +20,8 @@ target_compile_definitions(autodrone-bench-altitude PRIVATE AUTODRONE_SCENARIOS_
 # The order journal: write cost per sync policy, and the replay of a resume.
 add_executable(autodrone-bench-journal journal_bench.cpp)
 target_link_libraries(autodrone-bench-journal PRIVATE autodrone_server_core CLI11::CLI11 autodrone_warnings)
+# Soak: the city over many simulated hours; memory and descriptors of the server sampled.
+add_executable(autodrone-bench-soak soak_bench.cpp)
+target_link_libraries(autodrone-bench-soak PRIVATE autodrone::idl autodrone::draw yaml-cpp CLI11::CLI11 autodrone_warnings)
+target_compile_definitions(autodrone-bench-soak PRIVATE AUTODRONE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(autodrone-bench-soak autodrone-server autodrone-echo)

@@ -136,6 +136,8 @@ foreach(t stream order control bad_requests robustness record_replay ros2 stress
   math(EXPR dds_domain "${dds_domain} + 1")
 endforeach()
 set_tests_properties(dds.disk_full PROPERTIES SKIP_RETURN_CODE 77)
+# The security plugins' handshakes are Cyclone's and OpenSSL's code: not run again under ASan.
+set_tests_properties(dds.security PROPERTIES LABELS "dds;tls")
 add_test(NAME dds.faults COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/dds/faults_test.sh $<TARGET_FILE_DIR:autodrone-server> ${dds_domain}
          ${CMAKE_CURRENT_BINARY_DIR}/dds-faults $<TARGET_FILE:fault_client> $<TARGET_FILE:wrong_types_client>)
 set_tests_properties(dds.faults PROPERTIES LABELS dds TIMEOUT 300 ENVIRONMENT "CYCLONEDDS_URI=file://${PROJECT_SOURCE_DIR}/idl/cyclonedds.xml")

@@ -127,7 +127,7 @@ case "$cmd" in
     if [ "${AUTODRONE_SKIP_ASAN:-0}" != 1 ]; then
       build asan
       echo "== tests under ASan + UBSan"
-      (cd build/asan && ctest --output-on-failure -j "$(nproc)" --timeout 1800 -L 'planner|sim|dds|small' -LE 'pace|browser')
+      (cd build/asan && ctest --output-on-failure -j "$(nproc)" --timeout 1800 -L 'planner|sim|dds|small' -LE 'pace|browser|tls')
     fi
     # A short run of every fuzz target (the long campaign: tools/autodrone.sh fuzz).
     [ "${AUTODRONE_SKIP_FUZZ:-0}" = 1 ] || fuzz "${AUTODRONE_FUZZ_SECONDS:-10}"
@@ -143,6 +143,7 @@ case "$cmd" in
     build/bin/autodrone-bench-altitude --csv build/bench/altitude.csv
     build/bin/autodrone-bench-dds --out build/bench
     build/bin/autodrone-bench-journal --dir build/bench
+    build/bin/autodrone-bench-soak --out build/bench
     bash bench/view_bench.sh build/bin build/bench
     ;;
   fuzz)

@@ -8,6 +8,7 @@
 #include "autodrone/draw/plot.hpp"
 #include "autodrone/dds/dds.hpp"
 #include "autodrone/dds/topics.hpp"
+#include "spawn.hpp"
 
 #include <CLI/CLI.hpp>
 
@@ -31,33 +32,15 @@
 #include <thread>
 #include <vector>
 
-extern char** environ;
 namespace dds = autodrone::dds;
 namespace draw = autodrone::draw;
 namespace fs = std::filesystem;
 using namespace std::chrono_literals;
 
 namespace {
+using autodrone::bench::spawn;
+using autodrone::bench::wait_exit;
 
-pid_t spawn(const std::vector<std::string>& args, const std::string& out_file) {
-  std::vector<char*> argv;
-  for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-  argv.push_back(nullptr);
-  posix_spawn_file_actions_t fa;
-  posix_spawn_file_actions_init(&fa);
-  posix_spawn_file_actions_addopen(&fa, STDOUT_FILENO, out_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_adddup2(&fa, STDOUT_FILENO, STDERR_FILENO);
-  pid_t pid = 0;
-  const int rc = posix_spawn(&pid, argv[0], &fa, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&fa);
-  if (rc != 0) throw std::runtime_error("cannot start " + args[0] + ": " + std::strerror(rc));
-  return pid;
-}
-int wait_exit(pid_t pid) {
-  int status = 0;
-  waitpid(pid, &status, 0);
-  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-}
 std::string slurp(const std::string& f) {
   std::ifstream in(f);
   std::stringstream ss;

@@ -6,6 +6,7 @@
 #include "autodrone/dds/dds.hpp"
 #include "autodrone/dds/topics.hpp"
 #include "autodrone/draw/plot.hpp"
+#include "spawn.hpp"
 
 #include <CLI/CLI.hpp>
 #include <yaml-cpp/yaml.h>
@@ -25,27 +26,13 @@
 #include <thread>
 #include <vector>
 
-extern char** environ;
 namespace dds = autodrone::dds;
 namespace draw = autodrone::draw;
 namespace fs = std::filesystem;
 using namespace std::chrono_literals;
 
 namespace {
-pid_t spawn(const std::vector<std::string>& args, const std::string& out) {
-  std::vector<char*> argv;
-  for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-  argv.push_back(nullptr);
-  posix_spawn_file_actions_t fa;
-  posix_spawn_file_actions_init(&fa);
-  posix_spawn_file_actions_addopen(&fa, STDOUT_FILENO, out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_adddup2(&fa, STDOUT_FILENO, STDERR_FILENO);
-  pid_t pid = 0;
-  const int rc = posix_spawn(&pid, argv[0], &fa, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&fa);
-  if (rc != 0) throw std::runtime_error("cannot start " + args[0]);
-  return pid;
-}
+using autodrone::bench::spawn;
 double rss_mb(pid_t pid) {
   std::ifstream in("/proc/" + std::to_string(pid) + "/status");
   for (std::string line; std::getline(in, line);)

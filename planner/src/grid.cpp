@@ -50,40 +50,59 @@ double cross(const Vec2& o, const Vec2& a, const Vec2& b) {
   return (a.x() - o.x()) * (b.y() - o.y()) - (a.y() - o.y()) * (b.x() - o.x());
 }
 
-// True if the convex hull (ccw) and the open square [x0,x1]x[y0,y1] intersect,
-// i.e. the hull overlaps the cell's interior. Separating axis test in which a
-// touching projection counts as separated.
-bool hull_overlaps_open_box(const std::vector<Vec2>& hull, double x0, double y0, double x1, double y1) {
-  double hx0 = std::numeric_limits<double>::infinity(), hy0 = hx0, hx1 = -hx0, hy1 = -hx0;
-  for (const Vec2& p : hull) {
-    hx0 = std::min(hx0, p.x()); hx1 = std::max(hx1, p.x());
-    hy0 = std::min(hy0, p.y()); hy1 = std::max(hy1, p.y());
-  }
-  if (hx1 <= x0 || hx0 >= x1 || hy1 <= y0 || hy0 >= y1) return false;
-  const Vec2 box[4] = {{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}};
-  const std::size_t n = hull.size();
-  if (n < 2) return true;
-  for (std::size_t i = 0; i < n; ++i) {
-    const Vec2& a = hull[i];
-    const Vec2& b = hull[(i + 1) % n];
-    if (n == 2 && i == 1) break;
-    Vec2 normal(b.y() - a.y(), a.x() - b.x());  // outward for a ccw hull
-    double hull_max = -std::numeric_limits<double>::infinity(), hull_min = -hull_max;
+// Whether a convex hull (ccw) overlaps the interior of a cell: a separating
+// axis test in which a touching projection counts as separated. The hull's
+// side of each test is the same for every cell, so it is computed once (the
+// rasteriser asks this of every cell in the hull's bounding box).
+class HullOverlap {
+ public:
+  explicit HullOverlap(const std::vector<Vec2>& hull) {
+    hx0_ = std::numeric_limits<double>::infinity(), hy0_ = hx0_, hx1_ = -hx0_, hy1_ = -hx0_;
     for (const Vec2& p : hull) {
-      double d = normal.dot(p - a);
-      hull_max = std::max(hull_max, d);
-      hull_min = std::min(hull_min, d);
+      hx0_ = std::min(hx0_, p.x()); hx1_ = std::max(hx1_, p.x());
+      hy0_ = std::min(hy0_, p.y()); hy1_ = std::max(hy1_, p.y());
     }
-    double box_min = std::numeric_limits<double>::infinity(), box_max = -box_min;
-    for (const Vec2& q : box) {
-      double d = normal.dot(q - a);
-      box_min = std::min(box_min, d);
-      box_max = std::max(box_max, d);
+    const std::size_t n = hull.size();
+    for (std::size_t i = 0; i < n && n >= 2; ++i) {
+      if (n == 2 && i == 1) break;  // a segment has one axis of its own
+      Axis ax;
+      ax.a = hull[i];
+      const Vec2& b = hull[(i + 1) % n];
+      ax.normal = Vec2(b.y() - ax.a.y(), ax.a.x() - b.x());  // outward for a ccw hull
+      ax.hull_max = -std::numeric_limits<double>::infinity(), ax.hull_min = -ax.hull_max;
+      for (const Vec2& p : hull) {
+        const double d = ax.normal.dot(p - ax.a);
+        ax.hull_max = std::max(ax.hull_max, d);
+        ax.hull_min = std::min(ax.hull_min, d);
+      }
+      axes_.push_back(ax);
     }
-    if (box_min >= hull_max || box_max <= hull_min) return false;
   }
-  return true;
-}
+
+  /// True if the hull and the open square [x0,x1]x[y0,y1] intersect.
+  bool overlaps_open_box(double x0, double y0, double x1, double y1) const {
+    if (hx1_ <= x0 || hx0_ >= x1 || hy1_ <= y0 || hy0_ >= y1) return false;
+    const Vec2 box[4] = {{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}};
+    for (const Axis& ax : axes_) {
+      double box_min = std::numeric_limits<double>::infinity(), box_max = -box_min;
+      for (const Vec2& q : box) {
+        const double d = ax.normal.dot(q - ax.a);
+        box_min = std::min(box_min, d);
+        box_max = std::max(box_max, d);
+      }
+      if (box_min >= ax.hull_max || box_max <= ax.hull_min) return false;
+    }
+    return true;
+  }
+
+ private:
+  struct Axis {
+    Vec2 a, normal;
+    double hull_min = 0, hull_max = 0;
+  };
+  double hx0_, hy0_, hx1_, hy1_;
+  std::vector<Axis> axes_;
+};
 
 }  // namespace
 
@@ -203,9 +222,10 @@ std::vector<Cell> Grid::cells_under_hull(const std::vector<Vec2>& points) const 
   auto cell_of = [](double v) { return static_cast<int>(std::clamp(std::floor(v), -1e9, 1e9)); };
   int cx0 = std::max(0, cell_of(x0) - 1), cx1 = std::min(width_ - 1, cell_of(x1) + 1);
   int cy0 = std::max(0, cell_of(y0) - 1), cy1 = std::min(height_ - 1, cell_of(y1) + 1);
+  const HullOverlap overlap(hull);
   for (int y = cy0; y <= cy1; ++y)
     for (int x = cx0; x <= cx1; ++x)
-      if (hull_overlaps_open_box(hull, x, y, x + 1.0, y + 1.0)) out.push_back({x, y});
+      if (overlap.overlaps_open_box(x, y, x + 1.0, y + 1.0)) out.push_back({x, y});
   return out;
 }
 

@@ -15,8 +15,8 @@ S=$WORK/city.yaml
 cp "$SRC/scenarios/delivery/small-city.yaml" "$S"
 "$SERVER" --scenario "$S" --no-dds --fast --until-done --quiet --events "$WORK/ref.jsonl" --report "$WORK/ref.json" >/dev/null || fail "the reference run"
 
-# Paced at 600x: the run takes about 2 s of wall time, the kills land inside it.
-args=(--no-dds --speed 600 --until-done --quiet --events "$WORK/run.jsonl" --report "$WORK/run.json")
+# Paced at 200x: the run takes 6 s of wall time; three kills, each at most 1.6 s after its start, land inside it.
+args=(--no-dds --speed 200 --until-done --quiet --events "$WORK/run.jsonl" --report "$WORK/run.json")
 "$SERVER" --scenario "$S" --journal "$WORK/j.jsonl" "${args[@]}" >"$WORK/run0.out" 2>&1 &
 pid=$!
 for k in 1 2 3; do

@@ -175,7 +175,7 @@ int main(int argc, char** argv) {
   auto done = [&] { return until_done ? world.finished() : world.time() >= def.end_time; };
   try {
     if (bridge) bridge->publish_world_if_changed(), bridge->publish_changed_plans();
-    while (!g_signalled && !done()) {
+    while (!g_signalled && (held_step || !done())) {  // a step whose mark is not written yet is finished first
       bool status_changed = session && session->handle_requests();
       if (session && session->stop_requested()) break;
       if (held_step || !session || session->may_step()) {

@@ -5,9 +5,9 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <cctype>
 #include <fstream>
 #include <functional>
-#include <regex>
 #include <set>
 #include <sstream>
 
@@ -35,25 +35,29 @@ struct Step {
   int index = -1;  // >= 0: a list index
 };
 
-// "bases[0].drones" -> bases, [0], drones; empty on a malformed path.
+// "bases[0].drones" -> bases, [0], drones; empty on a malformed path. A piece
+// is a name (a letter or _, then letters, digits, _) and any number of [N].
 std::vector<Step> parse_path(const std::string& path) {
-  static const std::regex part(R"(([A-Za-z_][A-Za-z0-9_]*)((\[[0-9]+\])*))");
+  auto letter = [](char c) { return std::isalpha(static_cast<unsigned char>(c)) || c == '_'; };
+  auto digit = [](char c) { return std::isdigit(static_cast<unsigned char>(c)) != 0; };
   std::vector<Step> steps;
-  std::stringstream ss(path);
-  std::string piece;
-  while (std::getline(ss, piece, '.')) {
-    std::smatch m;
-    if (!std::regex_match(piece, m, part)) return {};
-    steps.push_back({m[1].str()});
-    const std::string idx = m[2].str();
-    for (std::size_t at = 0; at < idx.size();) {
-      const std::size_t close = idx.find(']', at);
-      steps.push_back({"", std::stoi(idx.substr(at + 1, close - at - 1))});
-      at = close + 1;
+  std::size_t i = 0;
+  for (;;) {
+    if (i >= path.size() || !letter(path[i])) return {};
+    const std::size_t start = i;
+    while (i < path.size() && (letter(path[i]) || digit(path[i]))) ++i;
+    steps.push_back({path.substr(start, i - start)});
+    while (i < path.size() && path[i] == '[') {
+      const std::size_t first = ++i;
+      while (i < path.size() && digit(path[i])) ++i;
+      if (i == first || i >= path.size() || path[i] != ']' || i - first > 6) return {};
+      steps.push_back({"", std::stoi(path.substr(first, i - first))});
+      ++i;
     }
+    if (i == path.size()) return steps;
+    if (path[i] != '.') return {};
+    ++i;
   }
-  if (!path.empty() && path.back() == '.') return {};
-  return steps;
 }
 
 // Sets the value at `path` in `root` (a copy of the base), making missing

@@ -9,6 +9,9 @@
 #   faults_test.sh BIN_DIR DOMAIN WORK FAULT_CLIENT WRONG_TYPES_CLIENT
 source "$(dirname "$0")/lib.sh"
 FAULT=$4 WRONG=$5
+# Under ASan freed memory waits in a quarantine (256 MB by default) before it
+# is reused: a small one, so that the resident-memory bound measures the server.
+export ASAN_OPTIONS="${ASAN_OPTIONS:+$ASAN_OPTIONS:}quarantine_size_mb=4:thread_local_quarantine_size_kb=64"
 start_server --speed 20 --report "$WORK/report.json"
 fds() { ls "/proc/$SERVER/fd" | wc -l; }
 rss_kb() { awk '/^VmRSS/ {print $2}' "/proc/$SERVER/status"; }

@@ -47,7 +47,8 @@ std::uint32_t file_crc(const std::filesystem::path& file) {
   return static_cast<std::uint32_t>(crc32(0L, reinterpret_cast<const Bytef*>(text.data()), static_cast<uInt>(text.size())));
 }
 
-std::string request_json(const Request& r) {
+namespace {
+json request_object(const Request& r) {
   json j{{"client", r.client_id}, {"request", r.request_id}};
   if (r.is_order) {
     const sim::OrderDef& o = r.order;
@@ -68,8 +69,11 @@ std::string request_json(const Request& r) {
       j["polygon"] = {{"points", pts}, {"height", number(r.polygon.height_m)}};
     }
   }
-  return j.dump();
+  return j;
 }
+}  // namespace
+
+std::string request_json(const Request& r) { return request_object(r).dump(); }
 
 namespace {
 Request request_from(const json& j) {
@@ -146,7 +150,7 @@ void JournalWriter::write_line(const std::string& text, bool sync) {
 }
 
 void JournalWriter::request(std::uint64_t step, const Request& r) {
-  json j = json::parse(request_json(r));
+  json j = request_object(r);
   j["step"] = step;
   write_line(j.dump(), true);
 }

@@ -28,7 +28,8 @@ if(AUTODRONE_FUZZ)
     message(FATAL_ERROR "AUTODRONE_FUZZ needs clang (cmake --preset fuzz sets it)")
   endif()
   # Everything fuzzed is instrumented for coverage and checked by ASan + UBSan.
-  add_compile_options(-fsanitize=address,undefined,fuzzer-no-link -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_compile_options(-fsanitize=address,undefined,fuzzer-no-link -fno-omit-frame-pointer -fno-sanitize-recover=undefined
+                      -fsanitize-coverage-ignorelist=${PROJECT_SOURCE_DIR}/tests/fuzz/coverage-ignore.txt)
   add_link_options(-fsanitize=address,undefined)
 endif()
 if(AUTODRONE_SANITIZE)

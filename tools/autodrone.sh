@@ -3,7 +3,8 @@
 #   tools/autodrone.sh run    install what is missing, build, run the default scenario
 #   tools/autodrone.sh test   install what is missing, build (CI preset), run every test
 #   tools/autodrone.sh bench  install, build, run the benchmarks (figures, CSV, SVG in build/bench/)
-#   tools/autodrone.sh fuzz [SECONDS]  build the libFuzzer targets with clang and run each for SECONDS (default 3600)
+#   tools/autodrone.sh fuzz [SECONDS [RUNS]]  build the libFuzzer targets with clang and run each for SECONDS
+#                      (default 3600) or RUNS executions; AUTODRONE_FUZZ_TARGETS picks targets
 #   tools/autodrone.sh pki OUT [--protection encrypt|sign|none]  a development DDS Security PKI (tools/make_pki.sh)
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -49,40 +50,60 @@ build() {
   cmake --build --preset "$preset" -j "$(nproc)"
 }
 
-# run_fuzzers SECONDS: the regression inputs first, then each target for
-# SECONDS on a copy of its seed corpus; exit 1 if any finds something.
+# run_fuzzers SECONDS [RUNS]: the regression inputs first, then each target
+# until SECONDS have passed or RUNS inputs have run (default: no limit), on its
+# corpus in build/fuzz/corpus (seeded from tests/fuzz/corpus and kept between
+# campaigns, so a later campaign goes on where one stopped); exit 1 if any
+# target finds something. AUTODRONE_FUZZ_TARGETS="a b" picks targets. Each
+# target's run is appended to build/fuzz/campaign.tsv (date, commit, target,
+# executions, seconds, result): the campaign's record across runs.
 FUZZ_TARGETS=(movingai_map ascii_grid scen polygon scenario png_map request planner)
 run_fuzzers() {
-  local secs=$1 failed=0
+  local secs=$1 runs=${2:-0} failed=0
+  local targets=(${AUTODRONE_FUZZ_TARGETS:-${FUZZ_TARGETS[@]}})
+  local commit
+  commit=$(git rev-parse --short HEAD 2>/dev/null || echo unknown)
+  git diff --quiet HEAD 2>/dev/null || commit="$commit+changes"
   mkdir -p build/fuzz/corpus build/fuzz/findings
-  for t in "${FUZZ_TARGETS[@]}"; do
+  for t in "${targets[@]}"; do
     local bin=build/fuzz/bin/fuzz-$t corpus=build/fuzz/corpus/$t
+    [ -x "$bin" ] || { echo "FAIL fuzz-$t: no such target (known: ${FUZZ_TARGETS[*]})"; failed=1; continue; }
     if [ -d "tests/fuzz/regressions/$t" ] && ls "tests/fuzz/regressions/$t"/* >/dev/null 2>&1; then
       "$bin" -runs=1 "tests/fuzz/regressions/$t"/* >build/fuzz/$t-regressions.log 2>&1 || { echo "FAIL fuzz-$t: a regression input crashes again (build/fuzz/$t-regressions.log)"; failed=1; }
     fi
     mkdir -p "$corpus"
     cp -n tests/fuzz/corpus/$t/* "$corpus"/ 2>/dev/null || true
-    local dict=()
+    local dict=() limit=()
     [ "$t" = scenario ] && dict=(-dict=tests/fuzz/scenario.dict)
-    if "$bin" "$corpus" "${dict[@]}" -max_total_time="$secs" -timeout=10 -rss_limit_mb=2048 -max_len=8192 \
+    [ "$runs" -gt 0 ] && limit=(-runs="$runs")
+    local t0=$SECONDS result
+    if "$bin" "$corpus" "${dict[@]}" "${limit[@]}" -max_total_time="$secs" -timeout=10 -rss_limit_mb=2048 -max_len=8192 \
          -print_final_stats=1 -artifact_prefix=build/fuzz/findings/$t- >build/fuzz/$t.log 2>&1; then
-      printf "   fuzz-%-13s %12s executions in %s s, nothing found\n" "$t" "$(sed -nE 's/^stat::number_of_executed_units: *([0-9]+)/\1/p' build/fuzz/$t.log)" "$secs"
+      result=clean
+    else
+      result=FOUND
+      failed=1
+    fi
+    local n
+    n=$(sed -nE 's/^stat::number_of_executed_units: *([0-9]+)/\1/p' build/fuzz/$t.log)
+    printf "%s\t%s\t%s\t%s\t%s\t%s\n" "$(date -u +%FT%TZ)" "$commit" "$t" "${n:-0}" "$((SECONDS - t0))" "$result" >>build/fuzz/campaign.tsv
+    if [ "$result" = clean ]; then
+      printf "   fuzz-%-13s %12s executions in %s s, nothing found\n" "$t" "${n:-0}" "$((SECONDS - t0))"
     else
       echo "FAIL fuzz-$t found something: build/fuzz/$t.log, build/fuzz/findings/$t-*"
-      failed=1
     fi
   done
   return $failed
 }
 
-# fuzz SECONDS: install clang, build the fuzz preset, run every target.
+# fuzz SECONDS [RUNS]: install clang, build the fuzz preset, run every target.
 fuzz() {
   install_missing clang libclang-rt-14-dev
   echo "== configure + build (fuzz: clang, libFuzzer, ASan + UBSan)"
   cmake --preset fuzz >/dev/null
   cmake --build --preset fuzz -j "$(nproc)"
-  echo "== fuzzing, $1 s a target"
-  run_fuzzers "$1"
+  echo "== fuzzing, $1 s a target${2:+ or $2 executions, whichever comes first}"
+  run_fuzzers "$@"
 }
 
 cmd=${1:-run}
@@ -147,14 +168,14 @@ case "$cmd" in
     bash bench/view_bench.sh build/bin build/bench
     ;;
   fuzz)
-    fuzz "${2:-3600}"
+    fuzz "${2:-3600}" ${3:+"$3"}
     ;;
   pki)
     command -v openssl >/dev/null || install_missing openssl
     bash tools/make_pki.sh "${2:?usage: tools/autodrone.sh pki OUT [--protection encrypt|sign|none]}" "${@:3}"
     ;;
   *)
-    echo "usage: tools/autodrone.sh run|test|bench|fuzz [SECONDS]|pki OUT" >&2
+    echo "usage: tools/autodrone.sh run|test|bench|fuzz [SECONDS [RUNS]]|pki OUT" >&2
     exit 2
     ;;
 esac

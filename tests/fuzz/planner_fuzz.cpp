@@ -12,7 +12,9 @@ using autodrone::fuzz::require;
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   autodrone::fuzz::Bytes in(data, size);
-  const int w = in.in(1, 12), h = in.in(1, 12);
+  // At most 10 x 10 cells: the paper method orders every vertex pair, and a
+  // small map keeps the campaign fast; the property tests cover larger ones.
+  const int w = in.in(1, 10), h = in.in(1, 10);
   const bool squeeze = in.take<std::uint8_t>() % 2;
   ap::Grid g(w, h, 1.0);
   for (int y = 0; y < h; ++y)

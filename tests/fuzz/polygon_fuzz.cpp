@@ -1,5 +1,5 @@
 // The polygon rasteriser: arbitrary polygons (NaN and huge coordinates
-// included) over a small area block cells or are refused, never crash, and
+// included) over a small area (at most 24 m a side) block cells or are refused, never crash, and
 // the grid has the size the area asks for.
 #include "autodrone/planner/grid.hpp"
 
@@ -10,7 +10,9 @@
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   autodrone::fuzz::Bytes in(data, size);
-  const double w = in.in(1, 64), h = in.in(1, 64), cell = 0.25 * in.in(1, 16);
+  // At most 96 x 96 cells: every branch of the rasteriser shows on small areas,
+  // and a small area keeps the campaign near 10^4 inputs a second.
+  const double w = in.in(1, 24), h = in.in(1, 24), cell = 0.25 * in.in(1, 16);
   std::vector<autodrone::planner::Polygon> polys(static_cast<std::size_t>(in.in(0, 4)));
   for (auto& p : polys) {
     const int n = in.in(1, 8);

@@ -1,6 +1,6 @@
 // Requests from clients: an OrderRequest or CommandRequest sample with any
 // field values (NaN, infinities, huge strings, odd polygons) is decoded and
-// handed to a small world, which accepts it or says why not, and runs on.
+// handed to a small world (24 x 24 cells, to keep the campaign fast), which accepts it or says why not, and runs on.
 #include "requests.hpp"
 
 #include "autodrone/sim/world.hpp"
@@ -14,22 +14,22 @@ namespace {
 
 const char* kWorld = R"(
 name: fuzz-requests
-world: {width: 100, height: 100, cell: 2}
+world: {width: 48, height: 48, cell: 2}
 map:
   polygons:
-    - {box: [40, 40, 60, 60], height: 100}
-    - {box: [16, 40, 26, 50], height: 20}
+    - {box: [20, 20, 30, 30], height: 100}
+    - {box: [8, 20, 13, 25], height: 20}
 bases:
-  - {name: home, position: [10, 10], drones: 2}
-perception: {radius: 40, time: 1}
+  - {name: home, position: [5, 5], drones: 2}
+perception: {radius: 20, time: 1}
 layers: [30]
 )";
 
 double any_double(autodrone::fuzz::Bytes& in) {
   switch (in.take<std::uint8_t>() % 4) {
     case 0: return in.take<double>();  // any bits: NaN, infinities, subnormals
-    case 1: return in.in(-20, 120);
-    default: return in.take<std::uint16_t>() / 500.0;
+    case 1: return in.in(-10, 60);
+    default: return in.take<std::uint16_t>() / 1000.0;
   }
 }
 

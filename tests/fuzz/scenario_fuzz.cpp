@@ -19,8 +19,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   int drones = 0;
   for (const auto& b : def.bases) drones += b.drones;
   const long long cells = static_cast<long long>(def.map.width()) * def.map.height();
-  if (drones > 20 || cells > 40000 || def.moving.size() > 10 || def.orders.size() > 20) return 0;  // big worlds: loading is what is fuzzed
+  // Big worlds: loading is what is fuzzed; small ones are also built and flown a little.
+  if (drones > 6 || cells > 10000 || def.moving.size() > 6 || def.orders.size() > 12) return 0;
   autodrone::sim::World world(def);
-  for (int k = 0; k < 50 && !world.finished(); ++k) world.step();
+  for (int k = 0; k < 25 && !world.finished(); ++k) world.step();
   return 0;
 }

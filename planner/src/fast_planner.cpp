@@ -112,6 +112,7 @@ class FastPlanner final : public PlannerImpl {
     }
     heap_().clear();
     q.cones.clear();
+    q.free_cones.clear();
     search_(S_) = {0.0, S_, 2 * query_ + 1};
     expand_root(S_);
     bool reached = false;
@@ -119,6 +120,7 @@ class FastPlanner final : public PlannerImpl {
       const auto [f, id] = heap_().pop();
       if (id & kConeBit) {
         const ConeNode c = q.cones[id & ~kConeBit];
+        q.free_cones.push_back(id & ~kConeBit);  // popped: its slot takes a later cone
         advance(c);
         continue;
       }
@@ -754,8 +756,16 @@ class FastPlanner final : public PlannerImpl {
   }
   void push_cone(const detail::Cone& k, std::uint32_t root, int j, int dir, double f) {
     if (f >= bound_) return;  // as in relax
-    heap_().push(f, static_cast<std::uint32_t>(q_->cones.size()) | kConeBit);
-    q_->cones.push_back({k, root, j, dir});
+    std::uint32_t slot;
+    if (!q_->free_cones.empty()) {
+      slot = q_->free_cones.back();
+      q_->free_cones.pop_back();
+      q_->cones[slot] = {k, root, j, dir};
+    } else {
+      slot = static_cast<std::uint32_t>(q_->cones.size());
+      q_->cones.push_back({k, root, j, dir});
+    }
+    heap_().push(f, slot | kConeBit);
   }
 
   // D inside strip c.j, seen from root r through cone c.
@@ -914,6 +924,7 @@ class FastPlanner final : public PlannerImpl {
     };
     Entries search;
     std::vector<ConeNode> cones;
+    std::vector<std::uint32_t> free_cones;  // slots of cones already popped
     std::vector<detail::Cone> kids;
     std::vector<Pt> path;  // D back to S
     detail::RadixHeap heap;

@@ -373,8 +373,21 @@ class FastPlanner final : public PlannerImpl {
       b[2] = std::max(b[2], x1);
       b[3] = std::max(b[3], y1);
     };
+    // Only rays tangent at u can be edges (the corner test below), so the scan
+    // starts from those: at a convex corner, the two closed quadrants beside
+    // its blocked cell, one in each half-plane (the other two hold no edge,
+    // and nothing a taut path through u can reach: it was half the warm-up).
+    const std::uint8_t m = quad(u);
+    const bool one_cell = m == detail::kQ0 || m == detail::kQ1 || m == detail::kQ2 || m == detail::kQ3;
+    const bool falls = m == detail::kQ0 || m == detail::kQ2;  // tangent rays have dx * dy <= 0
     for (int dir : {+1, -1}) {
       cones.assign(1, detail::Cone{});
+      if (one_cell) {
+        // Upper half: slope dx / dy; lower half: dx / |dy| (cross_strip's frame).
+        detail::Cone& c = cones[0];
+        if (falls == (dir > 0)) { c.hi = {0, 1}; c.hi_open = false; }
+        else { c.lo = {0, 1}; c.lo_open = false; }
+      }
       for (int j = detail::first_strip(pu, dir); !cones.empty() && j >= 0 && j < H; j += dir) {
         // The cells every cone looks at in this row, blocked or not.
         const double h0 = dir > 0 ? j - pu.y : pu.y - (j + 1), h1 = h0 + 1;

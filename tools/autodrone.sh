@@ -73,13 +73,21 @@ run_fuzzers() {
     fi
     mkdir -p "$corpus"
     cp -n tests/fuzz/corpus/$t/* "$corpus"/ 2>/dev/null || true
-    local dict=() limit=()
-    [ "$t" = scenario ] && dict=(-dict=tests/fuzz/scenario.dict)
+    local flags=() limit=()
+    [ "$t" = scenario ] && flags=(-dict=tests/fuzz/scenario.dict)
+    # The request target keeps one world across inputs, so every input ends
+    # with more allocations than frees and libFuzzer would run a whole leak
+    # scan after each (a third of its time, finding nothing). Leaks are still
+    # checked when the run ends.
+    [ "$t" = request ] && flags=(-detect_leaks=0)
     [ "$runs" -gt 0 ] && limit=(-runs="$runs")
     local t0=$SECONDS result
-    if "$bin" "$corpus" "${dict[@]}" "${limit[@]}" -max_total_time="$secs" -timeout=10 -rss_limit_mb=2048 -max_len=8192 \
+    if "$bin" "$corpus" "${flags[@]}" "${limit[@]}" -max_total_time="$secs" -timeout=10 -rss_limit_mb=2048 -max_len=8192 \
          -print_final_stats=1 -artifact_prefix=build/fuzz/findings/$t- >build/fuzz/$t.log 2>&1; then
       result=clean
+    elif grep -q "libFuzzer: run interrupted" build/fuzz/$t.log; then
+      result=interrupted  # Ctrl-C or a signal: nothing found, but not a whole run
+      failed=1
     else
       result=FOUND
       failed=1
@@ -89,6 +97,8 @@ run_fuzzers() {
     printf "%s\t%s\t%s\t%s\t%s\t%s\n" "$(date -u +%FT%TZ)" "$commit" "$t" "${n:-0}" "$((SECONDS - t0))" "$result" >>build/fuzz/campaign.tsv
     if [ "$result" = clean ]; then
       printf "   fuzz-%-13s %12s executions in %s s, nothing found\n" "$t" "${n:-0}" "$((SECONDS - t0))"
+    elif [ "$result" = interrupted ]; then
+      echo "FAIL fuzz-$t was interrupted after ${n:-0} executions (nothing found until then): build/fuzz/$t.log"
     else
       echo "FAIL fuzz-$t found something: build/fuzz/$t.log, build/fuzz/findings/$t-*"
     fi

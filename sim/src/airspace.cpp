@@ -160,8 +160,7 @@ bool leg_enters(const Drone& d, const GrownArea& g, double range) {
 // A flying drone below the area's height is within its clearance of a cell
 // under it, or cruises toward it and could not stop short of it: its
 // stopping distance, a second of flight and its clearance.
-bool area_has_drone(const ScenarioDef& sc, const State& st, const planner::Polygon& area) {
-  const std::vector<planner::Cell> cells = st.truth.cells_under_hull(area.points);
+bool area_has_drone(const ScenarioDef& sc, const State& st, const planner::Polygon& area, const std::vector<planner::Cell>& cells) {
   if (cells.empty()) return false;
   int x0 = cells[0].x, x1 = x0, y0 = cells[0].y, y1 = y0;
   for (const planner::Cell& c : cells) { x0 = std::min(x0, c.x); x1 = std::max(x1, c.x); y0 = std::min(y0, c.y); y1 = std::max(y1, c.y); }
@@ -195,11 +194,12 @@ void replan_legs_into(const ScenarioDef& sc, State& st, const planner::Polygon& 
 }  // namespace
 
 void change_area(const ScenarioDef& sc, State& st, const planner::Polygon& area, bool add, const std::string& by) {
-  if (add && area_has_drone(sc, st, area)) {
-    st.deferred.emplace_back(area, by);
+  std::vector<planner::Cell> cells = st.truth.cells_under_hull(area.points);
+  if (add && area_has_drone(sc, st, area, cells)) {
+    st.deferred.push_back({area, by, std::move(cells)});
     return;
   }
-  for (const planner::Cell& c : st.truth.cells_under_hull(area.points)) st.truth.set(c.x, c.y, add, area.height_m);
+  for (const planner::Cell& c : cells) st.truth.set(c.x, c.y, add, area.height_m);
   build_statics(sc, st);
   st.global.clear();
   ++st.map_version;
@@ -209,10 +209,10 @@ void change_area(const ScenarioDef& sc, State& st, const planner::Polygon& area,
 
 void apply_deferred_additions(const ScenarioDef& sc, State& st) {
   for (std::size_t k = 0; k < st.deferred.size();) {
-    if (area_has_drone(sc, st, st.deferred[k].first)) { ++k; continue; }
-    const auto [area, by] = st.deferred[k];
+    if (area_has_drone(sc, st, st.deferred[k].area, st.deferred[k].cells)) { ++k; continue; }
+    const State::DeferredAddition waiting = std::move(st.deferred[k]);
     st.deferred.erase(st.deferred.begin() + static_cast<std::ptrdiff_t>(k));
-    change_area(sc, st, area, true, by);
+    change_area(sc, st, waiting.area, true, waiting.by);
   }
 }
 

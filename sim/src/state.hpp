@@ -150,7 +150,14 @@ struct State {
   // The static world.
   std::vector<planner::Polygon> static_rects;  // merged rectangles of the static obstacles
   std::uint64_t map_version = 0;                // increments when the static map changes
-  std::vector<std::pair<planner::Polygon, std::string>> deferred;  // additions waiting for drones to move on
+  // An obstacle addition waiting for the drones under it to move on, with the
+  // cells under it (found once: a step checks every waiting one).
+  struct DeferredAddition {
+    planner::Polygon area;
+    std::string by;
+    std::vector<planner::Cell> cells;
+  };
+  std::vector<DeferredAddition> deferred;
   std::map<int, std::unique_ptr<planner::Planner>> global;          // full-knowledge planner per layer
   std::vector<PerceivedLayer> fleet_memory;                         // memory: fleet, per layer
   std::vector<std::unique_ptr<MemoryPlanner>> memory_planners;      // per layer: plans through any memory

@@ -97,18 +97,23 @@ Timing time_corner_to_corner(const std::vector<ap::Grid>& grids, ap::Method m, i
 
 struct QueryFigures {
   double build_us = 0, warm_up_us = 0, median_us = 0, p95_us = 0, cold_median_us = 0;
+  int not_found = 0;  // queries with no path or an endpoint refused (they are timed too)
 };
 
 // The same queries on a fresh planner (caches filling as they go: "cold"),
 // then on a second planner after warm_up() built every edge.
-QueryFigures measure_queries(const ap::Grid& grid, const std::vector<std::pair<ap::Vec2, ap::Vec2>>& qs) {
+QueryFigures measure_queries(const ap::Grid& grid, const std::vector<std::pair<ap::Vec2, ap::Vec2>>& qs, ap::PlannerDef def = {}) {
   QueryFigures f;
   const double t0 = now_us();
-  ap::Planner cold(grid);
+  ap::Planner cold(grid, def);
   f.build_us = now_us() - t0;
   std::vector<double> cq, q;
-  for (auto& [a, b] : qs) cq.push_back(cold.plan(a, b).query_us);
-  ap::Planner planner(grid);
+  for (auto& [a, b] : qs) {
+    const ap::PlanResult r = cold.plan(a, b);
+    cq.push_back(r.query_us);
+    f.not_found += !r.found();
+  }
+  ap::Planner planner(grid, def);
   f.warm_up_us = planner.warm_up();
   // Warm queries run in five passes over the list; a query's time is its
   // median pass, so that one preempted run on this shared 2-core VM does not
@@ -126,19 +131,27 @@ QueryFigures measure_queries(const ap::Grid& grid, const std::vector<std::pair<a
 
 // --map FILE [--scen FILE]: the figures of the maps section on a user's map:
 // its .scen queries, or 200 seeded random pairs of free cell centres.
-int run_user_map(const std::string& map_path, const std::string& scen_path, const std::string& out_dir) {
+// Peers' rules: Polyanya's is no squeeze with endpoints at cell centres
+// (squeeze false, corners false); ENLSVG's, the paper's, is the squeeze
+// allowed with endpoints on the cells' lattice corners (the .scen's x, y as
+// a vertex, y down from the top).
+int run_user_map(const std::string& map_path, const std::string& scen_path, const std::string& out_dir, bool squeeze, bool corners) {
   try {
     const ap::Grid grid = ap::Grid::from_movingai(map_path);
     std::vector<std::pair<ap::Vec2, ap::Vec2>> qs;
     if (!scen_path.empty()) {
       const std::vector<ap::ScenQuery> scen = ap::load_scen(scen_path);
       ap::check_scen_matches(scen, grid, scen_path);
-      for (const ap::ScenQuery& q : scen) qs.push_back(ap::scen_endpoints(q, grid.cell_size()));
+      for (const ap::ScenQuery& q : scen) {
+        const double p = grid.cell_size();
+        if (corners) qs.push_back({ap::Vec2(q.start.x * p, (q.height - q.start.y) * p), ap::Vec2(q.goal.x * p, (q.height - q.goal.y) * p)});
+        else qs.push_back(ap::scen_endpoints(q, p));
+      }
     } else {
       std::vector<ap::Vec2> free;
       for (int y = 0; y < grid.height(); ++y)
         for (int x = 0; x < grid.width(); ++x)
-          if (!grid.blocked(x, y)) free.emplace_back(x + 0.5, y + 0.5);
+          if (!grid.blocked(x, y)) free.emplace_back(corners ? ap::Vec2(x, y + 1.0) : ap::Vec2(x + 0.5, y + 0.5));
       if (free.size() < 2) throw ap::MapError(map_path + ": fewer than two free cells");
       std::mt19937_64 rng(7);
       std::uniform_int_distribution<std::size_t> pick(0, free.size() - 1);
@@ -146,11 +159,13 @@ int run_user_map(const std::string& map_path, const std::string& scen_path, cons
     }
     if (qs.empty()) throw ap::MapError(scen_path + ": no queries");
     const long rss0 = peak_rss_kb();
-    const QueryFigures f = measure_queries(grid, qs);
+    const QueryFigures f = measure_queries(grid, qs, {ap::Method::fast, squeeze});
     const long rss = peak_rss_kb() - rss0;
-    std::printf("%s (%d x %d, %zu blocked cells), %zu %s queries, fast method:\n", map_path.c_str(), grid.width(), grid.height(),
-                grid.blocked_count(), qs.size(), scen_path.empty() ? "random" : ".scen");
+    std::printf("%s (%d x %d, %zu blocked cells), %zu %s queries, fast method, %s, endpoints at cell %s:\n", map_path.c_str(), grid.width(),
+                grid.height(), grid.blocked_count(), qs.size(), scen_path.empty() ? "random" : ".scen",
+                squeeze ? "squeeze allowed" : "no squeeze", corners ? "corners" : "centres");
     std::printf("  build %.1f ms, warm-up %.1f ms, peak memory +%ld MB\n", f.build_us / 1000, f.warm_up_us / 1000, rss / 1024);
+    if (f.not_found > 0) std::printf("  %d of %zu queries found no path or had an endpoint refused\n", f.not_found, qs.size());
     std::printf("  cold (a new planner, its caches filling): median %.1f us\n", f.cold_median_us);
     std::printf("  warm (after warm_up): median %.1f us, p95 %.1f us\n", f.median_us, f.p95_us);
     std::ofstream(out_dir + "/map.csv") << "map,queries,build_us,warm_up_us,query_median_us,query_p95_us,cold_query_median_us,peak_rss_kb\n"
@@ -179,11 +194,17 @@ int main(int argc, char** argv) {
   std::string user_map, user_scen;
   app.add_option("--map", user_map, "only this MovingAI map: build, warm-up, memory, cold and warm query medians and p95");
   app.add_option("--scen", user_scen, "with --map: its .scen queries (either form; default: 200 random pairs of free cells)")->needs(app.get_option("--map"));
+  bool no_squeeze = false;
+  std::string endpoints = "centres";
+  app.add_flag("--no-squeeze", no_squeeze, "with --map: forbid passing where obstacles touch only at a corner (Polyanya's rule)")->needs(app.get_option("--map"));
+  app.add_option("--endpoints", endpoints, "with --map: queries from cell centres, or from the cells' lattice corners (ENLSVG's and the paper's rule)")
+      ->check(CLI::IsMember({"centres", "corners"}))
+      ->needs(app.get_option("--map"));
   CLI11_PARSE(app, argc, argv);
   if (quick) fig2_maps = std::min(fig2_maps, 3);
   fs::create_directories(out_dir);
   std::setvbuf(stdout, nullptr, _IOLBF, 0);
-  if (!user_map.empty()) return run_user_map(user_map, user_scen, out_dir);
+  if (!user_map.empty()) return run_user_map(user_map, user_scen, out_dir, !no_squeeze, endpoints == "corners");
 
   std::ofstream fig(out_dir + "/fig2.csv");
   fig << "experiment,g,obstacles,method,build_us,query_us,total_us,length\n";

@@ -135,12 +135,12 @@ int main(int argc, char** argv) {
   }
   try {
     if (scen_path.empty() && (from_s.empty() || to_s.empty())) throw UsageError("give --from and --to, or --scen");
-    const ap::Grid grid = load_map(map_path, cell);
+    ap::Grid grid = load_map(map_path, cell);
     ap::PlannerDef def;
     def.method = method_s == "paper" ? ap::Method::paper : ap::Method::fast;
     def.allow_squeeze = !no_squeeze;
     def.clearance_m = clearance;
-    ap::Planner planner(grid, def);
+    ap::Planner planner(std::move(grid), def);  // the planner keeps the map: planner.grid()
     const double warm_up_us = warm ? planner.warm_up() : -1;
     if (!scen_path.empty()) return run_scen(planner, scen_path, json_out, warm_up_us);
     const ap::Vec2 from = parse_point(from_s, "--from"), to = parse_point(to_s, "--to");

@@ -48,15 +48,26 @@ struct Planner::State {
   const Grid& search() const { return inflated ? *inflated : original; }
 };
 
+// The build time counts the grid's copy, when there is one.
 Planner::Planner(const Grid& grid, PlannerDef def) : def_(def) {
-  if (!(def.clearance_m >= 0) || !std::isfinite(def.clearance_m))
-    throw MapError("clearance must be a finite number of metres >= 0");
-  auto t0 = std::chrono::steady_clock::now();
-  state_ = std::make_unique<State>();
-  state_->original = grid;
-  if (def.clearance_m > 0) state_->inflated = grid.inflated(def.clearance_m);
-  state_->engine = make_impl(state_->search(), def);
+  const auto t0 = std::chrono::steady_clock::now();
+  build(Grid(grid));
   build_us_ = detail::elapsed_us(t0);
+}
+
+Planner::Planner(Grid&& grid, PlannerDef def) : def_(def) {
+  const auto t0 = std::chrono::steady_clock::now();
+  build(std::move(grid));
+  build_us_ = detail::elapsed_us(t0);
+}
+
+void Planner::build(Grid&& grid) {
+  if (!(def_.clearance_m >= 0) || !std::isfinite(def_.clearance_m))
+    throw MapError("clearance must be a finite number of metres >= 0");
+  state_ = std::make_unique<State>();
+  state_->original = std::move(grid);
+  if (def_.clearance_m > 0) state_->inflated = state_->original.inflated(def_.clearance_m);
+  state_->engine = make_impl(state_->search(), def_);
 }
 
 Planner::~Planner() = default;

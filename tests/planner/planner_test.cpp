@@ -229,6 +229,25 @@ TEST(PlannerResult, HeadingsAndDegenerateQuery) {
   EXPECT_NEAR(straight.length, std::sqrt(128.0), 1e-12);  // metres, cells of 2 m
 }
 
+TEST(PlannerBuild, AGridTakenOverPlansAsACopiedOne) {
+  std::mt19937_64 rng(5);
+  for (double clearance : {0.0, 0.6}) {
+    ap::Grid grid = random_grid(rng, 30, 20, 0.25);
+    const ap::Grid kept = grid;
+    ap::Planner copied(grid, {ap::Method::fast, true, clearance});
+    ap::Planner taken(std::move(grid), {ap::Method::fast, true, clearance});
+    EXPECT_EQ(taken.grid(), kept);
+    std::uniform_real_distribution<double> x(0, 30), y(0, 20);
+    for (int k = 0; k < 50; ++k) {
+      const ap::Vec2 s(x(rng), y(rng)), d(x(rng), y(rng));
+      const ap::PlanResult a = copied.plan(s, d), b = taken.plan(s, d);
+      ASSERT_EQ(a.status, b.status);
+      EXPECT_EQ(a.length, b.length);
+      EXPECT_EQ(a.waypoints, b.waypoints);
+    }
+  }
+}
+
 TEST(PlannerUpdate, ChangedCellsGiveTheSameAnswersAsARebuild) {
   std::mt19937_64 rng(11);
   std::uniform_int_distribution<int> cell(0, 39);

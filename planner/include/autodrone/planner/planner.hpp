@@ -82,6 +82,10 @@ class Planner {
   /// Throws MapError if def.clearance_m is negative or not finite, or if the
   /// fast method is asked for a map of 2^31 cell corners or more.
   Planner(const Grid& grid, PlannerDef def = {});
+  /// The same, taking the grid over instead of copying it (a 1024 x 1024 map
+  /// is 4 MB: its copy, and the first touch of the copy's pages, were part of
+  /// every build).
+  Planner(Grid&& grid, PlannerDef def = {});
   ~Planner();
   Planner(Planner&&) noexcept;
   Planner& operator=(Planner&&) noexcept;
@@ -109,6 +113,7 @@ class Planner {
 
  private:
   struct State;  // the grids and the method's engine
+  void build(Grid&& grid);
   PlannerDef def_;
   double build_us_ = 0.0;
   std::unique_ptr<State> state_;

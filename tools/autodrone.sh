@@ -79,10 +79,13 @@ run_fuzzers() {
     # with more allocations than frees and libFuzzer would run a whole leak
     # scan after each (a third of its time, finding nothing). Leaks are still
     # checked when the run ends.
-    [ "$t" = request ] && flags=(-detect_leaks=0)
+    # ... and each request in an input steps that world: inputs of at most 512
+    # bytes (a dozen requests) keep an execution short.
+    local max_len=8192
+    [ "$t" = request ] && flags=(-detect_leaks=0) max_len=512
     [ "$runs" -gt 0 ] && limit=(-runs="$runs")
     local t0=$SECONDS result
-    if "$bin" "$corpus" "${flags[@]}" "${limit[@]}" -max_total_time="$secs" -timeout=10 -rss_limit_mb=2048 -max_len=8192 \
+    if "$bin" "$corpus" "${flags[@]}" "${limit[@]}" -max_total_time="$secs" -timeout=10 -rss_limit_mb=2048 -max_len="$max_len" \
          -print_final_stats=1 -artifact_prefix=build/fuzz/findings/$t- >build/fuzz/$t.log 2>&1; then
       result=clean
     elif grep -q "libFuzzer: run interrupted" build/fuzz/$t.log; then

@@ -37,9 +37,9 @@ class FastPlanner final : public PlannerImpl {
     if (points + 2 >= kConeBit)
       throw MapError("map of " + std::to_string(occ_.width()) + " x " + std::to_string(occ_.height()) +
                      " cells is too large for the fast method (at most 2^31 cell corners)");
-    looked_.assign(points, 0);
-    list_of_.assign(points, kNoList);
-    flagged_.assign(points, 0);
+    looked_.reset(points);
+    list_of_.reset(points);
+    flagged_.reset(points);
     live_nodes_ = count_nodes(0, 0, occ_.width(), occ_.height());
     const std::uint64_t w1 = static_cast<std::uint64_t>(occ_.width()) + 1;
     row_shift_ = 31 + static_cast<int>(std::bit_width(w1 - 1));
@@ -94,7 +94,7 @@ class FastPlanner final : public PlannerImpl {
     dprobe_ = Reach::probe(d);
     Scratch& q = scratch();
     q_ = &q;
-    if (q.search.size() < n + 2) q.search.grow(n + 2);
+    if (q.search.size() < n + 2) q.search.reset(n + 2);
     if (++q.query == kMaxQuery) {  // stamps would wrap: forget them all
       q.search.clear();
       q.query = 1;
@@ -214,7 +214,7 @@ class FastPlanner final : public PlannerImpl {
     l.owner = kNoList;
     boxes_[list_of_[id]] = Box{};  // overlaps nothing
     free_lists_.push_back(list_of_[id]);
-    list_of_[id] = kNoList;
+    list_of_.set(id, kNoList);
   }
   Pt at(std::uint32_t v) const { return v == S_ ? s_ : v == D_ ? d_ : pos(v); }
 
@@ -336,7 +336,7 @@ class FastPlanner final : public PlannerImpl {
       lists_.emplace_back();
       boxes_.emplace_back();
     }
-    list_of_[u] = slot;
+    list_of_.set(u, slot);
     EdgeList& l = lists_[slot];
     l.owner = u;
     flagged_[u] = 0;
@@ -892,11 +892,19 @@ class FastPlanner final : public PlannerImpl {
   // Top bit of Edge::to (node ids stay below 2^31): the edge leads to a dead end.
   static constexpr std::uint32_t kDeadEnd = 0x80000000u;
   static constexpr std::uint32_t kNoList = 0xffffffffu;
-  std::vector<std::uint8_t> looked_;     // expanded at least once (any query)
-  std::vector<std::uint32_t> list_of_;   // index into lists_, or kNoList
+  // Per lattice point: index into lists_, or kNoList. Stored inverted, so that
+  // the zeroed start is "no list" and a build touches none of it.
+  struct ListIndex {
+    detail::ZeroedArray<std::uint32_t> raw;
+    void reset(std::size_t n) { raw.reset(n); }
+    std::uint32_t operator[](std::size_t i) const { return ~raw[i]; }
+    void set(std::size_t i, std::uint32_t slot) { raw[i] = ~slot; }
+  };
+  detail::ZeroedArray<std::uint8_t> looked_;  // expanded at least once (any query)
+  ListIndex list_of_;
   // Per lattice point: its list's kDeadEnd bits are up to date. A byte array
   // apart from the lists, as dropping a list clears it for every neighbour.
-  std::vector<std::uint8_t> flagged_;
+  detail::ZeroedArray<std::uint8_t> flagged_;
   std::vector<EdgeList> lists_;
   std::vector<Box> boxes_;  // per list: the cells its scan looked at (for changes)
   std::vector<std::uint32_t> free_lists_;
@@ -918,24 +926,7 @@ class FastPlanner final : public PlannerImpl {
     // hands out large zeroed blocks lazily, and a search touches only the
     // pages it reaches. (Value-initialising it touched all of it: 23 ms on
     // the first query of a 1500 x 1000 planner.)
-    struct Entries {
-      NodeSearch* p = nullptr;
-      std::size_t n = 0;
-      Entries() = default;
-      Entries(const Entries&) = delete;
-      Entries& operator=(const Entries&) = delete;
-      ~Entries() { std::free(p); }
-      std::size_t size() const { return n; }
-      NodeSearch& operator[](std::size_t i) { return p[i]; }
-      void grow(std::size_t count) {  // contents are dropped: callers start a new query
-        std::free(p);
-        p = static_cast<NodeSearch*>(std::calloc(count, sizeof(NodeSearch)));
-        n = p ? count : 0;
-        if (!p) throw std::bad_alloc();
-      }
-      void clear() { std::fill(p, p + n, NodeSearch{}); }
-    };
-    Entries search;
+    detail::ZeroedArray<NodeSearch> search;
     std::vector<ConeNode> cones;
     std::vector<std::uint32_t> free_cones;  // slots of cones already popped
     std::vector<detail::Cone> kids;

@@ -7,6 +7,9 @@
 #include <bit>
 #include <chrono>
 #include <cstdint>
+#include <cstdlib>
+#include <new>
+#include <type_traits>
 #include <vector>
 
 namespace autodrone::planner {
@@ -89,6 +92,39 @@ struct MinHeap {
 /// are non-negative doubles, whose bit patterns order like the numbers; a key
 /// pushed below the last pop (by a rounding, never by more) counts as equal to
 /// it. Items of equal key pop last in, first out: deterministic.
+/// An array of n elements that start as all-zero bits, from calloc: the
+/// system hands out large zeroed blocks lazily, so creating one touches none
+/// of its pages, and its users only the pages they reach. (Value-initialised
+/// arrays per lattice point were most of a large map's build: a 1024 x 1024
+/// map's three came to 6 MB, some 1 500 page faults.) For element types
+/// whose all-zero bits are a valid value.
+template <class T>
+class ZeroedArray {
+  static_assert(std::is_trivially_copyable_v<T>);
+
+ public:
+  ZeroedArray() = default;
+  ZeroedArray(const ZeroedArray&) = delete;
+  ZeroedArray& operator=(const ZeroedArray&) = delete;
+  ~ZeroedArray() { std::free(p_); }
+  /// n zeroed elements in place of the old ones (thrown std::bad_alloc if not).
+  void reset(std::size_t n) {
+    std::free(p_);
+    p_ = n ? static_cast<T*>(std::calloc(n, sizeof(T))) : nullptr;
+    n_ = p_ ? n : 0;
+    if (n && !p_) throw std::bad_alloc();
+  }
+  /// Every element back to zero bits (touches every page).
+  void clear() { std::fill(p_, p_ + n_, T{}); }
+  std::size_t size() const { return n_; }
+  T& operator[](std::size_t i) { return p_[i]; }
+  const T& operator[](std::size_t i) const { return p_[i]; }
+
+ private:
+  T* p_ = nullptr;
+  std::size_t n_ = 0;
+};
+
 class RadixHeap {
  public:
   struct Item {

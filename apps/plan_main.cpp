@@ -127,6 +127,8 @@ int main(int argc, char** argv) {
   app.add_option("--scen", scen_path, "run every query of a MovingAI .scen file (either form)");
   bool warm = false;
   app.add_flag("--warm-up", warm, "warm the planner up before querying (Planner::warm_up: every corner's tangent edges); its time is printed");
+  unsigned threads = 1;
+  app.add_option("--threads", threads, "with --warm-up: threads that share the warm-up's scans")->check(CLI::Range(1u, 64u))->needs(app.get_option("--warm-up"));
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -141,7 +143,7 @@ int main(int argc, char** argv) {
     def.allow_squeeze = !no_squeeze;
     def.clearance_m = clearance;
     ap::Planner planner(std::move(grid), def);  // the planner keeps the map: planner.grid()
-    const double warm_up_us = warm ? planner.warm_up() : -1;
+    const double warm_up_us = warm ? planner.warm_up(threads) : -1;
     if (!scen_path.empty()) return run_scen(planner, scen_path, json_out, warm_up_us);
     const ap::Vec2 from = parse_point(from_s, "--from"), to = parse_point(to_s, "--to");
     const ap::PlanResult r = planner.plan(from, to);

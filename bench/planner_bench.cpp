@@ -98,11 +98,13 @@ Timing time_corner_to_corner(const std::vector<ap::Grid>& grids, ap::Method m, i
 struct QueryFigures {
   double build_us = 0, warm_up_us = 0, median_us = 0, p95_us = 0, cold_median_us = 0;
   int not_found = 0;  // queries with no path or an endpoint refused (they are timed too)
+  double warm_up_2_us = -1;  // warm_up(2) on a second planner, if asked
 };
 
 // The same queries on a fresh planner (caches filling as they go: "cold"),
 // then on a second planner after warm_up() built every edge.
-QueryFigures measure_queries(const ap::Grid& grid, const std::vector<std::pair<ap::Vec2, ap::Vec2>>& qs, ap::PlannerDef def = {}) {
+QueryFigures measure_queries(const ap::Grid& grid, const std::vector<std::pair<ap::Vec2, ap::Vec2>>& qs, ap::PlannerDef def = {},
+                             bool two_threads = false) {
   QueryFigures f;
   const double t0 = now_us();
   ap::Planner cold(grid, def);
@@ -125,6 +127,10 @@ QueryFigures measure_queries(const ap::Grid& grid, const std::vector<std::pair<a
   for (auto& r : runs) q.push_back(median(r));
   f.median_us = median(q);
   f.p95_us = pct(q, 0.95);
+  if (two_threads) {
+    planner = ap::Planner(grid, def);  // the first one's memory goes first: the peak stays one planner's
+    f.warm_up_2_us = planner.warm_up(2);
+  }
   f.cold_median_us = median(cq);
   return f;
 }
@@ -159,12 +165,13 @@ int run_user_map(const std::string& map_path, const std::string& scen_path, cons
     }
     if (qs.empty()) throw ap::MapError(scen_path + ": no queries");
     const long rss0 = peak_rss_kb();
-    const QueryFigures f = measure_queries(grid, qs, {ap::Method::fast, squeeze});
+    const QueryFigures f = measure_queries(grid, qs, {ap::Method::fast, squeeze}, true);
     const long rss = peak_rss_kb() - rss0;
     std::printf("%s (%d x %d, %zu blocked cells), %zu %s queries, fast method, %s, endpoints at cell %s:\n", map_path.c_str(), grid.width(),
                 grid.height(), grid.blocked_count(), qs.size(), scen_path.empty() ? "random" : ".scen",
                 squeeze ? "squeeze allowed" : "no squeeze", corners ? "corners" : "centres");
-    std::printf("  build %.1f ms, warm-up %.1f ms, peak memory +%ld MB\n", f.build_us / 1000, f.warm_up_us / 1000, rss / 1024);
+    std::printf("  build %.1f ms, warm-up %.1f ms (on two threads: %.1f ms), peak memory +%ld MB\n", f.build_us / 1000, f.warm_up_us / 1000,
+                f.warm_up_2_us / 1000, rss / 1024);
     if (f.not_found > 0) std::printf("  %d of %zu queries found no path or had an endpoint refused\n", f.not_found, qs.size());
     std::printf("  cold (a new planner, its caches filling): median %.1f us\n", f.cold_median_us);
     std::printf("  warm (after warm_up): median %.1f us, p95 %.1f us\n", f.median_us, f.p95_us);

@@ -1,4 +1,6 @@
-# The planner depends on Eigen only: no Box2D, no DDS (DEVELOPERS.md).
+# The planner depends on Eigen only: no Box2D, no DDS (DEVELOPERS.md). (Threads:
+# the standard library's, for warm_up's helper threads.)
+find_package(Threads REQUIRED)
 add_library(autodrone_planner
   src/grid.cpp
   src/visibility.cpp
@@ -11,4 +13,4 @@ add_library(autodrone_planner
 )
 add_library(autodrone::planner ALIAS autodrone_planner)
 target_include_directories(autodrone_planner PUBLIC include PRIVATE src)
-target_link_libraries(autodrone_planner PUBLIC Eigen3::Eigen PRIVATE autodrone_warnings)
+target_link_libraries(autodrone_planner PUBLIC Eigen3::Eigen PRIVATE Threads::Threads autodrone_warnings)

@@ -15,11 +15,13 @@
 #include "planner_impl.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <bit>
 #include <cmath>
 #include <cstdlib>
 #include <new>
 #include <string>
+#include <thread>
 #include <limits>
 
 namespace autodrone::planner {
@@ -48,18 +50,37 @@ class FastPlanner final : public PlannerImpl {
 
   const detail::Occupancy& occupancy() const override { return occ_; }
 
-  double warm_up() override {
+  double warm_up(unsigned threads) override {
     const auto t0 = std::chrono::steady_clock::now();
     q_ = &scratch();
     lists_.reserve(live_nodes_);  // one list per node: no slack from doubling
     boxes_.reserve(live_nodes_);
+    // Slots first, in node order (so the lists sit where one thread would put
+    // them), then the scans, which write only their own slot.
+    std::vector<std::uint32_t> todo;
     for (std::uint32_t id = 0; id < looked_.size(); ++id) {
       if (!is_node(id)) continue;
       looked_[id] = 1;
       // A list a query built has no boxes of what its corner sees: rebuilt.
       if (list_of_[id] != kNoList && !lists_[list_of_[id]].has_sees) drop_edges(id);
-      if (list_of_[id] == kNoList) build_edges(id, true);
+      if (list_of_[id] == kNoList) {
+        take_slot(id);
+        todo.push_back(id);
+      }
     }
+    std::atomic<std::size_t> next{0}, edges{0};
+    auto work = [&] {
+      std::size_t mine = 0;
+      constexpr std::size_t kChunk = 256;  // corners a thread takes at a time
+      for (std::size_t at; (at = next.fetch_add(kChunk)) < todo.size();)
+        for (std::size_t i = at; i < std::min(todo.size(), at + kChunk); ++i) mine += scan_edges(todo[i], list_of_[todo[i]], true);
+      edges += mine;
+    };
+    std::vector<std::thread> helpers;
+    for (unsigned k = 1; k < std::max(1u, threads); ++k) helpers.emplace_back(work);
+    work();
+    for (std::thread& t : helpers) t.join();
+    edge_count_ += edges;
     compute_reach();
     warmed_ = true;
     return detail::elapsed_us(t0);
@@ -327,6 +348,11 @@ class FastPlanner final : public PlannerImpl {
   // with_sees: also the boxes of what u sees (for warm_up's reach; a query
   // building a list on the way does without them).
   void build_edges(std::uint32_t u, bool with_sees = false) {
+    take_slot(u);
+    edge_count_ += scan_edges(u, list_of_[u], with_sees);
+  }
+  // A list slot for u's edges (empty until scan_edges fills it).
+  void take_slot(std::uint32_t u) {
     std::uint32_t slot;
     if (!free_lists_.empty()) {
       slot = free_lists_.back();
@@ -337,10 +363,15 @@ class FastPlanner final : public PlannerImpl {
       boxes_.emplace_back();
     }
     list_of_.set(u, slot);
-    EdgeList& l = lists_[slot];
-    l.owner = u;
+    lists_[slot].owner = u;
     flagged_[u] = 0;
     reach_valid_ = false;  // the new list has no reach yet
+  }
+  // Fills u's list in `slot` and returns how many edges it holds. Writes
+  // only that slot and thread-local scratch: warm_up runs it on several
+  // threads at once.
+  std::size_t scan_edges(std::uint32_t u, std::uint32_t slot, bool with_sees) {
+    EdgeList& l = lists_[slot];
     const Pt pu = pos(u);
     const int W = occ_.width(), H = occ_.height();
     Box& box = boxes_[slot];
@@ -359,7 +390,7 @@ class FastPlanner final : public PlannerImpl {
       found.push_back({diamond(dx, dy), v});
       return true;
     };
-    std::vector<detail::Cone>& cones = q_->kids;
+    thread_local std::vector<detail::Cone> cones;
     thread_local std::vector<detail::Cone> next;
     // What u sees in each closed quadrant, as a box (quadrant q as the kQ bits
     // number the cells): the start of the reaches (compute_reach).
@@ -436,7 +467,7 @@ class FastPlanner final : public PlannerImpl {
     std::sort(found.begin(), found.end(), [](const Edge& a, const Edge& b) { return a.key < b.key || (a.key == b.key && a.to < b.to); });
     found.erase(std::unique(found.begin(), found.end(), [](const Edge& a, const Edge& b) { return a.to == b.to; }), found.end());
     l.edges.assign(found.begin(), found.end());
-    edge_count_ += l.edges.size();
+    return l.edges.size();
   }
   // A wedge as a range of edge keys: widened past float rounding, and the
   // keys near its bounds, whose tautness the callers test exactly.

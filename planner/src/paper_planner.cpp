@@ -34,7 +34,7 @@ class PaperPlanner final : public PlannerImpl {
  public:
   PaperPlanner(const Grid& grid, bool allow_squeeze) : occ_(grid, allow_squeeze) { build(); }
 
-  double warm_up() override { return 0.0; }  // the graph is complete after construction
+  double warm_up(unsigned) override { return 0.0; }  // the graph is complete after construction
   const detail::Occupancy& occupancy() const override { return occ_; }
   void changed(const Grid& grid, int, int y0, int, int y1) override {
     // The paper recomputes its graphs from scratch; so does this method.

@@ -74,7 +74,7 @@ Planner::~Planner() = default;
 Planner::Planner(Planner&&) noexcept = default;
 Planner& Planner::operator=(Planner&&) noexcept = default;
 
-double Planner::warm_up() { return state_->engine->warm_up(); }
+double Planner::warm_up(unsigned threads) { return state_->engine->warm_up(threads); }
 
 const Grid& Planner::grid() const { return state_->original; }
 const Grid& Planner::search_grid() const { return state_->search(); }

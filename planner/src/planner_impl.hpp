@@ -24,7 +24,7 @@ class PlannerImpl {
   /// Occupancy of rows [y0, y1] changed in `grid` (already applied).
   virtual void changed(const Grid& grid, int x0, int y0, int x1, int y1) = 0;
   /// Builds everything built lazily; returns microseconds.
-  virtual double warm_up() = 0;
+  virtual double warm_up(unsigned threads) = 0;
   virtual const detail::Occupancy& occupancy() const = 0;
 };
 

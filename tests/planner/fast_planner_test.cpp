@@ -43,6 +43,28 @@ TEST(FastPlanner, CachedEdgesGiveTheSameAnswersAsAFreshSearch) {
   EXPECT_GT(compared, 1000);
 }
 
+TEST(FastPlanner, AWarmUpOnSeveralThreadsGivesTheSameAnswers) {
+  std::mt19937_64 rng(8);
+  std::uniform_real_distribution<double> unit(0, 1);
+  for (int m = 0; m < 6; ++m) {
+    const int w = 60 + 20 * m, h = 50 + 10 * m;
+    const ap::Grid grid = reference::random_grid(rng, w, h, 0.1 + 0.05 * m);
+    for (bool squeeze : {true, false}) {
+      ap::Planner one(grid, {ap::Method::fast, squeeze}), three(grid, {ap::Method::fast, squeeze});
+      one.warm_up(1);
+      three.warm_up(3);
+      for (int q = 0; q < 60; ++q) {
+        const ap::Vec2 a(unit(rng) * w, unit(rng) * h), b(std::floor(unit(rng) * (w + 1)), std::floor(unit(rng) * (h + 1)));
+        const ap::PlanResult x = one.plan(a, b), y = three.plan(a, b);
+        ASSERT_EQ(x.status, y.status);
+        EXPECT_EQ(x.length, y.length) << "map " << m << " query " << q;
+        EXPECT_EQ(x.waypoints, y.waypoints);
+        EXPECT_EQ(x.expanded, y.expanded);  // the same lists, so the same search
+      }
+    }
+  }
+}
+
 TEST(FastPlanner, SearchStaysNearTheOptimalPath) {
   // Thousands of obstacle corners on the left; the query runs along the right.
   ap::Grid grid(200, 200, 1.0);

@@ -99,9 +99,12 @@ class Planner {
 
   /// Builds now what queries would otherwise build as they go (fast method:
   /// every corner's tangent edges, so that no search sends cones from a corner);
-  /// returns the time taken in microseconds. Worth it for many queries on one
-  /// map; memory grows with the edges (see the README's figures).
-  double warm_up();
+  /// returns the time taken in microseconds (wall clock). Worth it for many
+  /// queries on one map; memory grows with the edges (see the README's
+  /// figures). The corners' scans are shared among `threads` threads (at
+  /// least 1; the calling thread is one of them); the result is the same for
+  /// any number.
+  double warm_up(unsigned threads = 1);
 
   /// The grid as given (before clearance inflation).
   const Grid& grid() const;

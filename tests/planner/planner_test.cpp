@@ -248,6 +248,38 @@ TEST(PlannerBuild, AGridTakenOverPlansAsACopiedOne) {
   }
 }
 
+// A planner never warmed up caches edges and marks dead ends as queries go;
+// its answers after changes must still be a fresh planner's.
+TEST(PlannerUpdate, AColdPlannerAfterChangesAnswersAsARebuild) {
+  std::mt19937_64 rng(12);
+  int compared = 0;
+  for (int m = 0; m < 12; ++m) {
+    const int w = 30 + 2 * m, h = 24 + m;
+    const bool squeeze = m % 2 == 0;
+    ap::Grid grid = random_grid(rng, w, h, 0.1 + 0.02 * m);
+    ap::Planner planner(grid, {ap::Method::fast, squeeze});
+    std::uniform_int_distribution<int> cx(0, w - 4), cy(0, h - 4);
+    for (int round = 0; round < 25; ++round) {
+      std::vector<ap::CellChange> changes;
+      const int x = cx(rng), y = cy(rng);
+      for (int dy = 0; dy < 3; ++dy)
+        for (int dx = 0; dx < 3; ++dx) changes.push_back({{x + dx, y + dy}, round % 2 == 1, 1e9});
+      planner.update(changes);
+      for (const auto& c : changes) grid.set(c.cell.x, c.cell.y, c.blocked, c.height_m);
+      ap::Planner fresh(grid, {ap::Method::fast, squeeze});
+      for (int q = 0; q < 20; ++q) {
+        const ap::Vec2 s = random_point(rng, w, h), d = random_point(rng, w, h);
+        const ap::PlanResult a = planner.plan(s, d), b = fresh.plan(s, d);
+        ASSERT_EQ(a.status, b.status) << "map " << m << " round " << round;
+        if (!a.found()) continue;
+        ASSERT_NEAR(a.length, b.length, 1e-9) << "map " << m << " round " << round;
+        ++compared;
+      }
+    }
+  }
+  EXPECT_GT(compared, 3000);
+}
+
 TEST(PlannerUpdate, ChangedCellsGiveTheSameAnswersAsARebuild) {
   std::mt19937_64 rng(11);
   std::uniform_int_distribution<int> cell(0, 39);

@@ -19,6 +19,8 @@
 #include <bit>
 #include <cmath>
 #include <cstdlib>
+#include <exception>
+#include <mutex>
 #include <new>
 #include <string>
 #include <thread>
@@ -69,18 +71,32 @@ class FastPlanner final : public PlannerImpl {
       }
     }
     std::atomic<std::size_t> next{0}, edges{0};
+    std::mutex failed_lock;
+    std::exception_ptr failed;  // the first scan that threw (std::bad_alloc): rethrown here
     auto work = [&] {
-      std::size_t mine = 0;
-      constexpr std::size_t kChunk = 256;  // corners a thread takes at a time
-      for (std::size_t at; (at = next.fetch_add(kChunk)) < todo.size();)
-        for (std::size_t i = at; i < std::min(todo.size(), at + kChunk); ++i) mine += scan_edges(todo[i], list_of_[todo[i]], true);
-      edges += mine;
+      try {
+        std::size_t mine = 0;
+        constexpr std::size_t kChunk = 256;  // corners a thread takes at a time
+        for (std::size_t at; (at = next.fetch_add(kChunk)) < todo.size();)
+          for (std::size_t i = at; i < std::min(todo.size(), at + kChunk); ++i) mine += scan_edges(todo[i], list_of_[todo[i]], true);
+        edges += mine;
+      } catch (...) {
+        next = todo.size();  // the others stop at their next chunk
+        const std::lock_guard<std::mutex> hold(failed_lock);
+        if (!failed) failed = std::current_exception();
+      }
     };
     std::vector<std::thread> helpers;
     for (unsigned k = 1; k < std::max(1u, threads); ++k) helpers.emplace_back(work);
     work();
     for (std::thread& t : helpers) t.join();
     edge_count_ += edges;
+    if (failed) {
+      // Lists half made would hide edges from searches: none of them stay,
+      // and the planner goes on as a cold one.
+      for (std::uint32_t id : todo) drop_edges(id);
+      std::rethrow_exception(failed);
+    }
     compute_reach();
     warmed_ = true;
     return detail::elapsed_us(t0);

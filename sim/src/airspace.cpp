@@ -191,14 +191,9 @@ void replan_legs_into(const ScenarioDef& sc, State& st, const planner::Polygon& 
     }
 }
 
-}  // namespace
-
-void change_area(const ScenarioDef& sc, State& st, const planner::Polygon& area, bool add, const std::string& by) {
-  std::vector<planner::Cell> cells = st.truth.cells_under_hull(area.points);
-  if (add && area_has_drone(sc, st, area, cells)) {
-    st.deferred.push_back({area, by, std::move(cells)});
-    return;
-  }
+// The change itself, on the cells under the area (no drone is in the way).
+void apply_area(const ScenarioDef& sc, State& st, const planner::Polygon& area, const std::vector<planner::Cell>& cells, bool add,
+                const std::string& by) {
   for (const planner::Cell& c : cells) st.truth.set(c.x, c.y, add, area.height_m);
   build_statics(sc, st);
   st.global.clear();
@@ -207,12 +202,25 @@ void change_area(const ScenarioDef& sc, State& st, const planner::Polygon& area,
   if (add) replan_legs_into(sc, st, area);
 }
 
+}  // namespace
+
+void change_area(const ScenarioDef& sc, State& st, const planner::Polygon& area, bool add, const std::string& by) {
+  std::vector<planner::Cell> cells = st.truth.cells_under_hull(area.points);
+  if (add && area_has_drone(sc, st, area, cells)) {
+    st.deferred.push_back({area, by, std::move(cells)});
+    return;
+  }
+  apply_area(sc, st, area, cells, add, by);
+}
+
 void apply_deferred_additions(const ScenarioDef& sc, State& st) {
   for (std::size_t k = 0; k < st.deferred.size();) {
     if (area_has_drone(sc, st, st.deferred[k].area, st.deferred[k].cells)) { ++k; continue; }
+    // Checked just now: applied on its cells as they were found, not found
+    // and checked again.
     const State::DeferredAddition waiting = std::move(st.deferred[k]);
     st.deferred.erase(st.deferred.begin() + static_cast<std::ptrdiff_t>(k));
-    change_area(sc, st, waiting.area, true, waiting.by);
+    apply_area(sc, st, waiting.area, waiting.cells, true, waiting.by);
   }
 }
 

@@ -99,19 +99,20 @@ std::string city_yaml(int drones, double sim_seconds, std::uint64_t seed) {
 
 // The ceiling beside each run: raw Box2D with as many awake dynamic circles
 // (the drone's radius) flying at cruise speed through the same city's static
-// boxes, stepped as the simulation steps it (1/50 s, 4 velocity and 2 position
+// boxes (fixtures of one static body), stepped as the simulation steps it (1/50 s, 4 velocity and 2 position
 // iterations, no continuous collision). Returns sim seconds per wall second
 // over `steps` steps.
 double raw_box2d_factor(const sim::ScenarioDef& s, const std::vector<Box>& boxes, int bodies, int steps) {
   b2World world(b2Vec2(0, 0));
   world.SetContinuousPhysics(false);
+  // One static body holds every box, as the simulation's physics does.
+  b2BodyDef static_def;
+  b2Body* statics = world.CreateBody(&static_def);
   for (const Box& b : boxes) {
-    b2BodyDef def;
-    b2Body* body = world.CreateBody(&def);
     b2PolygonShape shape;
     const float hw = static_cast<float>((b.x1 - b.x0) / 2), hh = static_cast<float>((b.y1 - b.y0) / 2);
     shape.SetAsBox(hw, hh, b2Vec2(static_cast<float>(b.x0) + hw, static_cast<float>(b.y0) + hh), 0);
-    body->CreateFixture(&shape, 0);
+    statics->CreateFixture(&shape, 0);
   }
   std::mt19937_64 rng(3);
   auto uni = [&](double a, double b) { return a + (b - a) * static_cast<double>(rng() >> 11) * 0x1.0p-53; };

@@ -52,11 +52,19 @@ Physics& Physics::operator=(Physics&&) noexcept = default;
 void Physics::set_statics(std::span<const StaticBox> boxes) {
   for (b2Body* b : impl_->statics) impl_->world.DestroyBody(b);
   impl_->statics.clear();
+  // One static body holds every box as a fixture. Box2D 2.4 walks its whole
+  // body list at every step (island flags in Solve, then ClearForces): with a
+  // body per box, the 30 000 boxes of a 512 x 512 map with 20 % random
+  // obstacles were 95 % of the run. Fixtures cost only their broad-phase proxy.
+  b2Body* body = nullptr;
   for (const StaticBox& r : boxes) {
     if (r.layer_bits == 0) continue;
-    b2BodyDef def;
-    def.type = b2_staticBody;
-    b2Body* body = impl_->world.CreateBody(&def);
+    if (!body) {
+      b2BodyDef def;
+      def.type = b2_staticBody;
+      body = impl_->world.CreateBody(&def);
+      impl_->statics.push_back(body);
+    }
     b2PolygonShape box;
     const double p = r.cell;
     const float hw = static_cast<float>((r.x1 - r.x0 + 1) * p / 2), hh = static_cast<float>((r.y1 - r.y0 + 1) * p / 2);
@@ -66,7 +74,6 @@ void Physics::set_statics(std::span<const StaticBox> boxes) {
     fd.filter.categoryBits = r.layer_bits;
     fd.filter.maskBits = 0xFF00;
     body->CreateFixture(&fd);
-    impl_->statics.push_back(body);
   }
 }
 

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <vector>
 
 namespace autodrone::sim {
@@ -62,6 +63,44 @@ TEST(Physics, StaticBoxHitsOnlyTheLayersItReaches) {
     } else {
       EXPECT_TRUE(all.empty());  // the box is below layer 0
     }
+  }
+}
+
+// Every box is hit, each on its own layers, and replacing them replaces all:
+// the boxes share one static body (Box2D walks its bodies at every step).
+TEST(Physics, EveryStaticBoxIsHitAndReplacedTogether) {
+  Physics ph(false);
+  const std::vector<StaticBox> boxes{{10, 0, 11, 3, 1.0, 0b01}, {10, 10, 11, 13, 1.0, 0b10}, {10, 20, 11, 23, 1.0, 0b01}};
+  ph.set_statics(boxes);
+  std::vector<int> ids;
+  for (double y : {2.0, 12.0, 22.0}) {
+    const int d = ph.add_drone({5, y}, 0.5, 2);
+    ph.set_drone_layer(d, 0);
+    ph.set_drone_enabled(d, true);
+    ph.set_drone_velocity(d, {10, 0});
+    ids.push_back(d);
+  }
+  std::vector<Contact> all;
+  for (int i = 0; i < 60; ++i) {
+    ph.step(0.02);
+    for (const Contact& c : ph.take_contacts()) all.push_back(c);
+  }
+  std::vector<int> hit;
+  for (const Contact& c : all) {
+    EXPECT_EQ(c.other_drone, -1);
+    hit.push_back(c.drone);
+  }
+  std::sort(hit.begin(), hit.end());
+  EXPECT_EQ(hit, (std::vector<int>{ids[0], ids[2]}));  // the middle box stands below layer 0
+  // Replaced by nothing: the drones fly back through where the boxes were.
+  ph.set_statics({});
+  for (int d : ids) {
+    ph.place_drone(d, {5, ph.drone_position(d).y});
+    ph.set_drone_velocity(d, {10, 0});
+  }
+  for (int i = 0; i < 60; ++i) {
+    ph.step(0.02);
+    EXPECT_TRUE(ph.take_contacts().empty());
   }
 }
 

@@ -56,6 +56,7 @@ add_executable(sim_tests
   sim/airspace_test.cpp
   sim/energy_test.cpp
   sim/physics_test.cpp
+  sim/spatial_index_test.cpp
   sim/metrics_test.cpp
   sim/memory_test.cpp
   sim/perception_test.cpp

@@ -350,6 +350,11 @@ void read_moving_obstacles(const Field& mo, ScenarioDef& s) {
     if (f.has("size")) {
       const Vec2 sz = f["size"].point();
       if (sz.x() <= 0 || sz.y() <= 0) f["size"].fail("must be positive");
+      if (sz.x() > s.map.width_m() || sz.y() > s.map.height_m()) {
+        std::ostringstream why;
+        why << "must fit in the map (" << s.map.width_m() << " x " << s.map.height_m() << " m)";
+        f["size"].fail(why.str());
+      }
       m.width = sz.x();
       m.depth = sz.y();
     }

@@ -44,8 +44,8 @@ class SpatialIndex {
   /// Calls f(id) for the indexed items that may lie within r m of p (and some farther), in a stable order.
   template <class F>
   void for_each_near(const Vec2& p, double r, F&& f) const {
-    const int x0 = std::max(0, static_cast<int>(std::floor((p.x() - r) / cell_))), x1 = std::min(cols_ - 1, static_cast<int>(std::floor((p.x() + r) / cell_)));
-    const int y0 = std::max(0, static_cast<int>(std::floor((p.y() - r) / cell_))), y1 = std::min(rows_ - 1, static_cast<int>(std::floor((p.y() + r) / cell_)));
+    const int x0 = cell_along(p.x() - r, cols_), x1 = cell_along(p.x() + r, cols_);
+    const int y0 = cell_along(p.y() - r, rows_), y1 = cell_along(p.y() + r, rows_);
     for (int cy = y0; cy <= y1; ++cy)
       for (int cx = x0; cx <= x1; ++cx) {
         const std::size_t k = static_cast<std::size_t>(cy * cols_ + cx);
@@ -54,11 +54,16 @@ class SpatialIndex {
   }
 
  private:
-  int cell_index(const Vec2& p) const {
-    const int cx = std::clamp(static_cast<int>(std::floor(p.x() / cell_)), 0, cols_ - 1);
-    const int cy = std::clamp(static_cast<int>(std::floor(p.y() / cell_)), 0, rows_ - 1);
-    return cy * cols_ + cx;
+  // The cell column (or row) of coordinate v (m), clamped to [0, n - 1] before
+  // it becomes an int: a query's radius may be huge (a mover the size of
+  // 1e127 m came from the fuzzer), and a double beyond int's range is
+  // undefined behaviour to convert. NaN goes to 0.
+  int cell_along(double v, int n) const {
+    const double c = std::floor(v / cell_);
+    if (!(c > 0)) return 0;
+    return c >= n - 1 ? n - 1 : static_cast<int>(c);
   }
+  int cell_index(const Vec2& p) const { return cell_along(p.y(), rows_) * cols_ + cell_along(p.x(), cols_); }
 
   double cell_;
   int cols_, rows_;

@@ -65,6 +65,9 @@ TEST(Scenario, RejectsInconsistentContent) {
             std::string::npos);
   EXPECT_NE(error_of(head + "bases:\n  - {position: [1, 1]}\nmoving_obstacles:\n  - {route: [[1, 1], [9, 1]], speed: 9}\n").find("at most a fifth"),
             std::string::npos);
+  // Found by fuzz-scenario: a mover 5.6e127 m wide reached the drones' spatial index as a radius.
+  EXPECT_EQ(error_of(head + "bases:\n  - {position: [1, 1]}\nmoving_obstacles:\n  - {size: [4, 5e127], route: [[1, 1], [9, 1]]}\n"),
+            "t.yaml:10:12: moving_obstacles[0].size: must fit in the map (16 x 6 m)");
   EXPECT_NE(error_of(head + "bases: []\n").find("needs at least one base"), std::string::npos);
   EXPECT_NE(error_of("bases: [\n").find("t.yaml:"), std::string::npos);
   EXPECT_NE(error_of(head + "bases:\n  - {position: [1, 1]}\norders:\n  - {id: a, to: [3, 3], release: 10, deadline: 5}\n").find("before the release"),

@@ -54,7 +54,7 @@ void Physics::set_statics(std::span<const StaticBox> boxes) {
   impl_->statics.clear();
   // One static body holds every box as a fixture. Box2D 2.4 walks its whole
   // body list at every step (island flags in Solve, then ClearForces): with a
-  // body per box, the 30 000 boxes of a 512 x 512 map with 20 % random
+  // body per box, the 36 600 boxes of a 512 x 512 map with 20 % random
   // obstacles were 95 % of the run. Fixtures cost only their broad-phase proxy.
   b2Body* body = nullptr;
   for (const StaticBox& r : boxes) {

@@ -2,9 +2,9 @@
 # 20 % obstacles 10-120 m tall, 20 cranes, 3 layers, a base per 10 drones). Written by
 # autodrone-bench-sim --drones 1000 --seconds 3600 --write-scenario, with end_time raised.
 # What must hold: every order delivered or rejected with a reason, nobody hit, no two
-# drones closer than their separation, at least 10x real time, memory under 360 MB
-# (the floors and ceilings within 2x of what runs measure: 9 936-9 941 delivered,
-# 19-22x, 171-179 MB, with this seed and with seed 11, which CI runs too).
+# drones closer than their separation, at least 12x real time, memory under 300 MB
+# (the floors and ceilings within 2x of what runs measure: 9 936-9 939 delivered,
+# 22.5x, 151 MB in CI on 2026-12-18, with this seed and with seed 11, which CI runs too).
 # One launch pad per base: returning drones queue for it, and most waits are that.
 name: stress-fleet-1000
 seed: 17
@@ -799,4 +799,4 @@ order_stream: {count: 10000, rate_per_hour: 10000}
 # of separation among 10 000 orders; with seed 11, 5 losses, between a drone
 # climbing or descending and one that came beside its column: the ceiling pins
 # them, so any more fail the run (README, "Not yet achieved").
-expect: {all_settled: true, min_delivered: 9900, max_collisions: 0, max_separation_losses: 5, max_failures: 0, min_real_time_factor: 10, max_memory_mb: 360}
+expect: {all_settled: true, min_delivered: 9900, max_collisions: 0, max_separation_losses: 5, max_failures: 0, min_real_time_factor: 12, max_memory_mb: 300}

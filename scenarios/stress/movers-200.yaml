@@ -1,8 +1,8 @@
 # Stress: the city (see delivery/city.yaml) with 200 slowly moving obstacles: cranes
 # swinging over the streets and balloons drifting, 0.5-2 m/s, 40-200 m tall.
 # Every order must be delivered or rejected with its reason, nobody hit, no two drones
-# closer than their separation, at least 70x real time, memory under 320 MB (within 2x
-# of what runs measure: 134-150x, 156 MB). Movers turn round at the ends of their routes
+# closer than their separation, at least 90x real time, memory under 240 MB (within 2x
+# of what runs measure: 177x, 120 MB in CI on 2026-12-18). Movers turn round at the ends of their routes
 # and swing over destinations: the in-flight checks, the escapes and the wait for a
 # clear way down (docs/simulation.md) are what this run exercises.
 name: stress-movers-200
@@ -769,4 +769,4 @@ moving_obstacles:
   - {name: crane-198, size: [4, 4], height: 107.017, route: [[1309.5, 1930], [1358.39, 1930]], speed: 0.791041}
   - {name: crane-199, size: [4, 4], height: 68.2253, route: [[1930, 1497.36], [1930, 1522.12]], speed: 1.52849}
 order_stream: {count: 500, rate_per_hour: 250, start: 0, payload: [0.2, 2.0], deadline_after: 2700}
-expect: {all_settled: true, min_delivered: 480, max_collisions: 0, max_separation_losses: 0, max_failures: 0, min_real_time_factor: 70, max_memory_mb: 320}
+expect: {all_settled: true, min_delivered: 480, max_collisions: 0, max_separation_losses: 0, max_failures: 0, min_real_time_factor: 90, max_memory_mb: 240}

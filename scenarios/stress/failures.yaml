@@ -2,8 +2,8 @@
 # flight, the south-east base closes for an hour (its drones in the air go home to the
 # nearest open base; it launches nothing), and two areas are closed to all flights.
 # Every order must be delivered or rejected with its reason, nobody hit, no two drones
-# closer than their separation, at least 400x real time, memory under 250 MB (within
-# 2x of what runs measure: 795x, 125 MB in CI on 2026-12-18).
+# closer than their separation, at least 300x real time, memory under 250 MB (within
+# 2x of what runs measure: 548-795x beside another test on 2 cores, 125 MB, 2026-12-18).
 name: stress-failures
 seed: 11
 end_time: 14400
@@ -582,4 +582,4 @@ events:
   - {time: 1200, add_obstacle: {box: [600, 600, 840, 840], height: 1000}}
   - {time: 3600, remove_obstacle: {box: [600, 600, 840, 840]}}
   - {time: 2000, add_obstacle: {box: [1300, 1100, 1420, 1500], height: 1000}}
-expect: {all_settled: true, min_delivered: 490, max_collisions: 0, max_separation_losses: 0, max_failures: 0, min_real_time_factor: 400, max_memory_mb: 250}
+expect: {all_settled: true, min_delivered: 490, max_collisions: 0, max_separation_losses: 0, max_failures: 0, min_real_time_factor: 300, max_memory_mb: 250}

@@ -2,7 +2,7 @@
 # swinging over the streets and balloons drifting, 0.5-2 m/s, 40-200 m tall.
 # Every order must be delivered or rejected with its reason, nobody hit, no two drones
 # closer than their separation, at least 90x real time, memory under 240 MB (within 2x
-# of what runs measure: 177x, 120 MB in CI on 2026-12-18). Movers turn round at the ends of their routes
+# of what runs measure: 161-177x, 120 MB, 2026-12-18). Movers turn round at the ends of their routes
 # and swing over destinations: the in-flight checks, the escapes and the wait for a
 # clear way down (docs/simulation.md) are what this run exercises.
 name: stress-movers-200

@@ -99,9 +99,9 @@ std::string city_yaml(int drones, double sim_seconds, std::uint64_t seed) {
 
 // The ceiling beside each run: raw Box2D with as many awake dynamic circles
 // (the drone's radius) flying at cruise speed through the same city's static
-// boxes (fixtures of one static body), stepped as the simulation steps it (1/50 s, 4 velocity and 2 position
-// iterations, no continuous collision). Returns sim seconds per wall second
-// over `steps` steps.
+// boxes (fixtures of one static body), stepped as the simulation steps it
+// (1/50 s, 4 velocity and 2 position iterations, no continuous collision).
+// Returns sim seconds per wall second over `steps` steps.
 double raw_box2d_factor(const sim::ScenarioDef& s, const std::vector<Box>& boxes, int bodies, int steps) {
   b2World world(b2Vec2(0, 0));
   world.SetContinuousPhysics(false);

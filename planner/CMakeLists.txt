@@ -14,3 +14,10 @@ add_library(autodrone_planner
 add_library(autodrone::planner ALIAS autodrone_planner)
 target_include_directories(autodrone_planner PUBLIC include PRIVATE src)
 target_link_libraries(autodrone_planner PUBLIC Eigen3::Eigen PRIVATE Threads::Threads autodrone_warnings)
+if(AUTODRONE_FUZZ)
+  # No comparison tracing in the planner: its inputs are maps and points,
+  # not magic values a traced comparison would help the fuzzer guess, and the
+  # tracing callbacks were 44 % of a fuzz-planner execution. Edge coverage,
+  # ASan and UBSan stay.
+  target_compile_options(autodrone_planner PRIVATE -fno-sanitize-coverage=trace-cmp)
+endif()

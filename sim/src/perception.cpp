@@ -37,11 +37,13 @@ std::pair<int, int> disc_row(const ScenarioDef& sc, const WindowCells& wc, const
 
 }  // namespace
 
-Vec2 drone_position_after(const ScenarioDef& sc, const Drone& o, double t) {
+namespace {
+
+Vec2 position_after(const ScenarioDef& sc, const Drone& o, double t, bool capped) {
   if (o.view.phase != Phase::cruise || o.next_index >= o.waypoints.size()) return o.view.position;
   // It speeds up to cruise, or, giving way or braking, slows to its cap at the braking rate.
   const double v0 = o.view.velocity.norm(), a = sc.drone.acceleration;
-  const double vc = std::isfinite(o.speed_cap) ? std::min(o.speed_cap, v0) : sc.drone.cruise_speed;
+  const double vc = capped && std::isfinite(o.speed_cap) ? std::min(o.speed_cap, v0) : sc.drone.cruise_speed;
   double left;
   if (v0 > vc) {
     const double bd = 2 * a, tc = (v0 - vc) / bd;
@@ -60,6 +62,26 @@ Vec2 drone_position_after(const ScenarioDef& sc, const Drone& o, double t) {
     at = o.waypoints[k];
   }
   return at;
+}
+
+// Ordered by the charge it has left, then by id: see goes_before.
+bool ahead_of(const Drone& a, const Drone& b) {
+  return a.view.battery_wh < b.view.battery_wh || (a.view.battery_wh == b.view.battery_wh && a.view.id < b.view.id);
+}
+
+}  // namespace
+
+Vec2 drone_position_after(const ScenarioDef& sc, const Drone& o, double t) { return position_after(sc, o, t, true); }
+Vec2 drone_intent_after(const ScenarioDef& sc, const Drone& o, double t) { return position_after(sc, o, t, false); }
+
+// A drone over a base is left out: it may hold the pad's column, which nobody plans through.
+bool goes_before(const ScenarioDef& sc, const Drone& a, const Drone& b) {
+  return sc.layers.size() == 1 && a.waits > 0 && b.waits > 0 && b.view.phase == Phase::perceive && !b.over_base && ahead_of(a, b);
+}
+
+bool yields_to(const ScenarioDef& sc, const Drone& h, const Drone& c) {
+  return sc.layers.size() == 1 && c.right_of_way && c.view.phase == Phase::cruise && h.waits > 0 && h.view.phase == Phase::perceive &&
+         !h.over_base && ahead_of(c, h);
 }
 
 Vec2 mover_position_after(const ScenarioDef& sc, const Mover& m, double t) {
@@ -140,6 +162,10 @@ Window perceive(const ScenarioDef& sc, const State& st, const Drone& d, double a
           if (!w.grid.blocked(x - x0, y - y0)) w.grid.set(x - x0, y - y0, true, 1e9);
         }
     };
+    // A waiting drone plans through the waiting drones it goes before: they
+    // step out of its way (yields_to), so a jam where each hovers in the
+    // others' way clears one drone at a time.
+    if (m.drone && goes_before(sc, d, *m.drone)) continue;
     if (m.drone) {
       // Another drone's intent is known (drones share their planned legs, as
       // in UTM): where it will be is stamped along its route over the same

@@ -23,6 +23,25 @@ struct Mover {
 /// fleet shares (as in UTM), not by straight lines.
 Vec2 drone_position_after(const ScenarioDef& sc, const Drone& o, double t);
 
+/// Where drone o means to be after t s: as drone_position_after, but at the
+/// speed it would fly if nobody were in its way (its speed cap ignored).
+Vec2 drone_intent_after(const ScenarioDef& sc, const Drone& o, double t);
+
+/// Who goes first when drones wait for each other in a world of one layer
+/// (a jam where each hovers in the others' way, and no other layer to take):
+/// a drone planning after a wait goes before a drone that hovers waiting too
+/// and has more charge left (ties: the higher id). The order is strict, so of
+/// two waiting drones exactly one plans through the other, and the other steps
+/// out of its way (yields_to). Charge only falls while a drone waits, so one
+/// that yields long enough comes first in its turn. Drones over a base (which
+/// may hold the pad's column) are planned round as before. With several
+/// layers a jam is left by changing layer, and nobody goes before anyone.
+bool goes_before(const ScenarioDef& sc, const Drone& a, const Drone& b);
+
+/// Hovering drone h is to step out of cruising drone c's way: c flies a leg
+/// planned through h by goes_before, and still comes before it.
+bool yields_to(const ScenarioDef& sc, const Drone& h, const Drone& c);
+
 /// Where a mover will be after t s: a drone along its shared leg, a moving
 /// obstacle along its published route.
 Vec2 mover_position_after(const ScenarioDef& sc, const Mover& m, double t);

@@ -607,6 +607,7 @@ void start_leg(const ScenarioDef& sc, State& st, Drone& d, LegPlan plan, int lay
   d.highest_layer = std::max(d.highest_layer, layer);
   for (double z : plan.z) d.highest_layer = std::max(d.highest_layer, layer_above(sc, z - 1e-3));
   ++d.replans;
+  d.right_of_way = d.waits > 0;  // planned through the waiting drones it goes before
   d.waits = 0;
   d.final_leg = plan.status.has(LegStatus::to_goal);
   d.waypoints = std::move(plan.waypoints);

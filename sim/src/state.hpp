@@ -62,6 +62,7 @@ struct Drone {
   double flown = 0;                // metres flown on this journey
   int replans = 0;
   int waits = 0;                   // consecutive waits for a moving obstacle
+  bool right_of_way = false;       // its leg was planned after a wait, through the waiting drones it goes before (goes_before)
   std::vector<PerceivedLayer> memory;  // what it has perceived, per layer (memory: drone)
   std::vector<Vec2> trail;         // where it has flown since it left its base: the way it knows is free
   int highest_layer = 0;           // the highest layer flown since it left its base

@@ -97,8 +97,10 @@ bool hover_threatened(const ScenarioDef& sc, const State& st, const Drone& d) {
   for (const Mover& m : movers_for(sc, st, d, d.view.altitude, 6 * sc.drone.cruise_speed)) {
     const double reach = (m.drone ? sc.drone.cruise_speed : m.speed) * 3.0 + m.hx + m.hy + 2 * (sc.drone.radius + sc.clearance + 0.5 + 0.3 * m.speed);
     if ((m.pos - d.view.position).norm() > reach) continue;  // cannot reach it in 3 s
+    // A drone it yields to is taken where it means to go, not where it slows to.
+    const bool yield = m.drone && yields_to(sc, d, *m.drone);
     for (double t = 0; t <= 3.0; t += 0.25) {
-      const Vec2 c = mover_position_after(sc, m, t);
+      const Vec2 c = yield ? drone_intent_after(sc, *m.drone, t) : mover_position_after(sc, m, t);
       const double grow = sc.drone.radius + sc.clearance + 0.5 + 0.1 * m.speed * t;
       if (std::abs(d.view.position.x() - c.x()) < m.hx + grow && std::abs(d.view.position.y() - c.y()) < m.hy + grow) return true;
     }
@@ -124,8 +126,11 @@ bool evade(const ScenarioDef& sc, State& st, Drone& d, const char* why) {
   std::vector<Vec2> traj;
   traj.reserve(ms.size() * kSamples);
   for (const Mover& m : ms)
-    if (m.drone)
-      for (int i = 0; i < kSamples; ++i) traj.push_back(drone_position_after(sc, *m.drone, i * kStep));
+    if (m.drone) {
+      // Out of the way of one it yields to: away from where it means to fly.
+      const bool yield = yields_to(sc, d, *m.drone);
+      for (int i = 0; i < kSamples; ++i) traj.push_back(yield ? drone_intent_after(sc, *m.drone, i * kStep) : drone_position_after(sc, *m.drone, i * kStep));
+    }
   // The manoeuvre toward a candidate point q, as the flight controller flies
   // it: from the current velocity, its velocity turning toward q at most at
   // brake_decel, at most cruise speed, slowing to stop at q, then hovering.

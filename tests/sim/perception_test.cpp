@@ -82,5 +82,45 @@ TEST(Perception, MoversTallerThanTheAltitudeAndDronesOnTheLayer) {
   EXPECT_EQ(at60[0].drone->view.id, 2);
 }
 
+TEST(Perception, OfTwoWaitingDronesOnePlansThroughTheOther) {
+  const std::string one_layer = "world: {width: 200, height: 100, cell: 2}\nmap: {polygons: []}\nbases:\n  - {position: [10, 50], drones: 3}\n"
+                                "perception: {radius: 40, time: 1}\nlayers: [30]\n";
+  const ScenarioDef sc = test::scenario(one_layer);
+  State st(sc);
+  Drone& a = test::put(sc, st, 0, {50, 50}, Phase::perceive);
+  Drone& b = test::put(sc, st, 1, {70, 50}, Phase::perceive);
+  Drone& c = test::put(sc, st, 2, {50, 70}, Phase::perceive);
+  a.view.battery_wh = 100;
+  b.view.battery_wh = 200;
+  c.view.battery_wh = 50;
+  auto blocked_at = [&](const Window& w, Vec2 q) {
+    const double p = w.grid.cell_size();
+    const Vec2 l = q - w.origin;
+    return w.grid.blocked(static_cast<int>(l.x() / p), static_cast<int>(l.y() / p));
+  };
+  // Not waiting yet: each is in the other's way, as any hovering drone.
+  EXPECT_TRUE(blocked_at(perceive(sc, st, a, 30), b.view.position));
+  EXPECT_TRUE(blocked_at(perceive(sc, st, b, 30), a.view.position));
+  a.waits = b.waits = 1;
+  // Both waiting: the one with less charge left plans through the other, which stays in its way.
+  EXPECT_TRUE(goes_before(sc, a, b));
+  EXPECT_FALSE(goes_before(sc, b, a));
+  EXPECT_FALSE(blocked_at(perceive(sc, st, a, 30), b.view.position));
+  EXPECT_TRUE(blocked_at(perceive(sc, st, b, 30), a.view.position));
+  // c has even less left but is not waiting: it hovers in a's way, and goes before no one.
+  EXPECT_TRUE(blocked_at(perceive(sc, st, a, 30), c.view.position));
+  EXPECT_FALSE(goes_before(sc, c, a));
+  // Equal charge: the lower id goes first.
+  b.view.battery_wh = a.view.battery_wh;
+  EXPECT_TRUE(goes_before(sc, a, b));
+  EXPECT_FALSE(goes_before(sc, b, a));
+  // With another layer to take, nobody goes before anyone.
+  const ScenarioDef two = test::scenario(test::open_world(3));
+  EXPECT_FALSE(goes_before(two, a, b));
+  // A drone cruising is no waiting drone to plan through.
+  b.view.phase = Phase::cruise;
+  EXPECT_FALSE(goes_before(sc, a, b));
+}
+
 }  // namespace
 }  // namespace autodrone::sim

@@ -3,6 +3,7 @@
 #include "traffic.hpp"
 
 #include "fixtures.hpp"
+#include "perception.hpp"
 
 #include <gtest/gtest.h>
 
@@ -49,6 +50,31 @@ TEST(Traffic, TheHigherIdGivesWayAtACrossing) {
   give_way(sc, st, b);
   EXPECT_TRUE(std::isinf(a.speed_cap)) << a.speed_cap;  // the lower id keeps its way
   EXPECT_LT(b.speed_cap, 12.0) << b.speed_cap;          // the higher one slows for it
+}
+
+TEST(Traffic, AWaitingDroneStepsOutOfTheWayOfOneThatGoesBeforeIt) {
+  const ScenarioDef sc = test::scenario("world: {width: 200, height: 100, cell: 2}\nmap: {polygons: []}\nbases:\n  - {position: [10, 50], drones: 2}\n"
+                                        "perception: {radius: 40, time: 1}\nlayers: [30]\n");
+  State st(sc);
+  // h hovers, waiting, 8 m ahead of c on c's leg. c has stopped to give way to it.
+  Drone& h = test::put(sc, st, 1, {58, 50}, Phase::perceive);
+  Drone& c = test::put(sc, st, 0, {50, 50}, Phase::cruise);
+  test::give_leg(c, {{50, 50}, {150, 50}});
+  c.view.velocity = {0, 0};
+  c.speed_cap = 0;
+  h.waits = 1;
+  c.view.battery_wh = 100;
+  h.view.battery_wh = 200;
+  // A drone held up behind it is no threat to a hovering drone...
+  EXPECT_FALSE(hover_threatened(sc, st, h));
+  // ...unless its leg was planned through h after a wait: h steps out of the way.
+  c.right_of_way = true;
+  EXPECT_TRUE(yields_to(sc, h, c));
+  EXPECT_TRUE(hover_threatened(sc, st, h));
+  // Not to one that comes after it: h has less charge to spare.
+  h.view.battery_wh = 50;
+  EXPECT_FALSE(yields_to(sc, h, c));
+  EXPECT_FALSE(hover_threatened(sc, st, h));
 }
 
 TEST(Traffic, ALayerIsTakenByADroneBesideOrPassing) {

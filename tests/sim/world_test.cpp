@@ -349,6 +349,39 @@ TEST(World, DenseTrafficOnOneLayerKeepsSeparation) {
   EXPECT_EQ(m.separation_losses, 0);
 }
 
+TEST(World, AJamAtAGapClearsOneWaitingDroneAtATime) {
+  // One layer, a wall with a 10 m gap, 20 drones west of it and 60 orders
+  // east of it at once: drones going out and coming home meet at the gap and
+  // hover, each in the others' way. The waiting drone with the least charge
+  // plans through the waiting drones that come after it, and they step
+  // aside. (Without that rule two drones ran their batteries too low waiting
+  // and gave their orders up: 58 of 60 delivered.)
+  std::string orders = "orders:\n";
+  for (int i = 0; i < 60; ++i)
+    orders += "  - {id: r" + std::to_string(i) + ", to: [" + std::to_string(130 + (i % 6) * 10) + ", " + std::to_string(15 + (i % 7) * 11) + "]}\n";
+  sim::World w(scenario(R"(
+seed: 3
+world: {width: 200, height: 100, cell: 2}
+map:
+  polygons:
+    - {box: [96, 0, 104, 44], height: 100}
+    - {box: [96, 54, 104, 100], height: 100}
+bases:
+  - {position: [20, 50], drones: 20}
+drone: {battery_wh: 60}
+perception: {radius: 60, time: 1}
+layers: [30]
+)" + orders));
+  const std::string log = run(w);
+  const sim::Metrics m = w.metrics();
+  EXPECT_EQ(m.delivered, 60);
+  EXPECT_EQ(m.rejected, 0);
+  EXPECT_EQ(m.failures, 0);
+  EXPECT_EQ(m.collisions, 0);
+  EXPECT_EQ(m.separation_losses, 0);
+  EXPECT_GE(count(log, "evading a moving obstacle\""), 1u);  // the ones that yield step aside
+}
+
 TEST(World, TurnsBackWhenTheDestinationTurnsOutUnreachable) {
   // After takeoff a tall ring closes round the destination.
   sim::World w(scenario(R"(

@@ -103,13 +103,22 @@ int main(int argc, char** argv) {
     std::cerr << "autodrone-server: " << e.what() << "\n";
     return 2;
   }
+  // Built before any output is opened: a scenario the world refuses (an order
+  // stream on a map with no room for it) leaves the files of an earlier run.
+  std::unique_ptr<sim::World> built;
+  try {
+    built = std::make_unique<sim::World>(def);
+  } catch (const sim::ScenarioError& e) {
+    std::cerr << "autodrone-server: " << e.what() << "\n";
+    return 2;
+  }
+  sim::World& world = *built;
   std::ofstream events;
   if (!events_path.empty()) events.open(events_path);
   for (const auto& [path, ok] : {std::pair{events_path, events.good()}, std::pair{report_path, !!std::ofstream(report_path, std::ios::app)}})
     if (!path.empty() && !ok) { std::cerr << "autodrone-server: " << path << ": cannot write\n"; return 2; }
   for (const std::string& path : render_paths)
     if (!std::ofstream(path, std::ios::app)) { std::cerr << "autodrone-server: " << path << ": cannot write\n"; return 2; }
-  sim::World world(def);
   std::optional<render::RunTracer> tracer;
   if (!render_paths.empty()) tracer.emplace(world);
   server::RunState run{0, fast ? 0 : speed, start_paused, false};

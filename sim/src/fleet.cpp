@@ -16,14 +16,34 @@ namespace autodrone::sim {
 
 void generate_orders(const ScenarioDef& sc, State& st) {
   const OrderStreamDef& g = sc.order_stream;
+  // One planning cell more than the clearance: planning inflates whole cells.
+  const double room = sc.drone.radius + sc.clearance + st.truth.cell_size() / st.refine;
+  constexpr int kTries = 1000;      // random points for one destination
+  // The stream is refused once more than 9 destinations, and more than 1 in
+  // 100 of those drawn, have missed.
+  constexpr int kMissesAllowed = 9;
+  int misses = 0;
   double t = g.start;
   for (int i = 0; i < g.count; ++i) {
     t += -std::log(1 - st.rng.uniform()) * 3600.0 / g.rate_per_hour;
     Vec2 dest;
-    for (int tries = 0; tries < 1000; ++tries) {
+    bool found = false;
+    for (int tries = 0; tries < kTries && !found; ++tries) {
       dest = {st.rng.uniform() * st.truth.width_m(), st.rng.uniform() * st.truth.height_m()};
-      // One planning cell more than the clearance: planning inflates whole cells.
-      if (ground_free(st, dest) && clear_of_obstacles(st, dest, sc.drone.radius + sc.clearance + st.truth.cell_size() / st.refine)) break;
+      found = ground_free(st, dest) && clear_of_obstacles(st, dest, room);
+    }
+    // A rare miss keeps its last point, which the order's check rejects with
+    // its reason. Misses again and again mean the map leaves (almost) no
+    // room: with 0.1 % of it clear, a third of the destinations miss, with
+    // 1 % one in 20 000. The stream is refused then, instead of spending
+    // minutes drawing destinations no drone could take.
+    if (!found && ++misses > kMissesAllowed && misses * 100 > i + 1) {
+      char why[256];
+      std::snprintf(why, sizeof why,
+                    "%d of the first %d destinations found no point in %d random ones that is free ground %g m clear of "
+                    "every obstacle (drone radius + clearance + one planning cell): the map leaves no room for generated orders",
+                    misses, i + 1, kTries, room);
+      throw ScenarioError(sc.source.string() + ": order_stream: " + why);
     }
     OrderDef o;
     char id[32];

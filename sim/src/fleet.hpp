@@ -11,6 +11,10 @@ namespace autodrone::sim {
 /// Draws the scenario's order stream into the order book (a Poisson stream;
 /// destinations uniform over the points a drone can hover over: free, and at
 /// least its radius plus the clearance, plus one planning cell, from every obstacle).
+/// A destination that 1 000 random points miss keeps the last one (its order is
+/// then rejected with the reason). Throws ScenarioError naming the file and
+/// `order_stream` once more than 9 destinations, and more than 1 in 100 of
+/// those drawn, have missed: the map leaves no room for generated orders.
 void generate_orders(const ScenarioDef& sc, State& st);
 
 /// The one check of an order: nothing if the fleet can serve it, else the

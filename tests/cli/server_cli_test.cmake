@@ -2,6 +2,10 @@
 file(MAKE_DIRECTORY ${WORK})
 file(WRITE ${WORK}/bad.yaml "world: {cell: 2}\nmap:\n  rows: |\n    ....\nbases:\n  - {position: [1, 1], drone: 3}\n")
 file(WRITE ${WORK}/ok.yaml "world: {cell: 2}\nmap:\n  rows: |\n    ........\nbases:\n  - {position: [1, 1]}\norders:\n  - {id: a, to: [15, 1]}\nexpect: {all_delivered: true}\n")
+# Walled in: no point of the map is 10 m clear of the walls, so no destination
+# of the order stream can be drawn.
+file(WRITE ${WORK}/noroom.yaml "world: {cell: 2}\nmap:\n  rows: |\n    #######\n    #.....#\n    #######\nbases:\n  - {position: [7, 3]}\nclearance: 10\norder_stream: {count: 100000}\n")
+file(WRITE ${WORK}/kept.jsonl "an earlier run's log\n")
 file(WRITE ${WORK}/unmet.yaml "world: {cell: 2}\nmap:\n  rows: |\n    ........\nbases:\n  - {position: [1, 1]}\norders:\n  - {id: a, to: [15, 1]}\nexpect: {min_delivered: 2}\n")
 
 include(${CMAKE_CURRENT_LIST_DIR}/expect_run.cmake)
@@ -11,6 +15,11 @@ expect_run(${SERVER} 2 "cannot open" --scenario ${WORK}/missing.yaml --no-dds)
 expect_run(${SERVER} 2 "--domain" --scenario ${WORK}/ok.yaml --domain 300)
 expect_run(${SERVER} 2 "--paused needs DDS" --scenario ${WORK}/ok.yaml --no-dds --paused)
 expect_run(${SERVER} 0 "delivered 1/1" --scenario ${WORK}/ok.yaml --no-dds --fast --until-done --report ${WORK}/r.json --events ${WORK}/e.jsonl)
+expect_run(${SERVER} 2 "noroom.yaml: order_stream: 10 of the first 10 destinations found no point" --scenario ${WORK}/noroom.yaml --no-dds --fast --until-done --events ${WORK}/kept.jsonl)
+file(READ ${WORK}/kept.jsonl kept)
+if(NOT kept STREQUAL "an earlier run's log\n")
+  message(FATAL_ERROR "a refused scenario overwrote the event log of an earlier run: ${kept}")
+endif()
 expect_run(${SERVER} 1 "expect failed: min_delivered" --scenario ${WORK}/unmet.yaml --no-dds --fast --until-done)
 file(READ ${WORK}/r.json report)
 if(NOT report MATCHES "\"delivered\": 1")

@@ -1,6 +1,7 @@
 // The scenario loader: any YAML gives a scenario or a ScenarioError (naming
 // file, line, column and field), never a crash, a hang or another exception.
-// A small scenario it accepts is also built into a World and stepped.
+// A small scenario it accepts is also built into a World (which may refuse it
+// with a ScenarioError naming the file) and stepped.
 #include "autodrone/sim/scenario.hpp"
 #include "autodrone/sim/world.hpp"
 
@@ -21,7 +22,13 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const long long cells = static_cast<long long>(def.map.width()) * def.map.height();
   // Big worlds: loading is what is fuzzed; small ones are also built and flown a little.
   if (drones > 6 || cells > 10000 || def.moving.size() > 6 || def.orders.size() > 12) return 0;
-  autodrone::sim::World world(def);
-  for (int k = 0; k < 25 && !world.finished(); ++k) world.step();
+  try {
+    autodrone::sim::World world(def);
+    for (int k = 0; k < 25 && !world.finished(); ++k) world.step();
+  } catch (const autodrone::sim::ScenarioError& e) {
+    // What only the world can judge (an order stream with no room for its
+    // destinations) is refused the same way, naming the file.
+    autodrone::fuzz::require(std::string_view(e.what()).find("fuzz.yaml") != std::string_view::npos, "a world error that does not name the file");
+  }
   return 0;
 }

@@ -194,5 +194,39 @@ TEST(Fleet, AnOrderCutOffUntilAScheduledRemovalIsHeldThenResumed) {
   EXPECT_EQ(st.orders[1].m.reason, "unreachable from every base in range");
 }
 
+// A 90 m x 90 m world of 10 m boxes 10 m apart, from edge to edge: no free
+// point lies more than 7.1 m (half a gap's diagonal) from a box.
+std::string grid_of_boxes(double clearance, int orders) {
+  std::string y = "world: {width: 90, height: 90, cell: 2}\nmap: {polygons: [";
+  for (int x = 0; x < 90; x += 20)
+    for (int z = 0; z < 90; z += 20)
+      y += "{box: [" + std::to_string(x) + ", " + std::to_string(z) + ", " + std::to_string(x + 10) + ", " + std::to_string(z + 10) + "], height: 100}, ";
+  return y + "]}\nbases:\n  - {position: [15, 15], drones: 1}\nperception: {radius: 40, time: 1}\nclearance: " + std::to_string(clearance) +
+         "\norder_stream: {count: " + std::to_string(orders) + "}\n";
+}
+
+TEST(Fleet, AnOrderStreamOnAMapWithNoRoomForItIsRefusedNamingTheField) {
+  // 8 m of clearance: no destination can be drawn. Refused after the tenth
+  // miss, not after 5 000 destinations of 1 000 random points each.
+  const ScenarioDef sc = test::scenario(grid_of_boxes(8, 5000));
+  try {
+    State st(sc);
+    FAIL() << "an order stream with no room for its destinations was accepted";
+  } catch (const ScenarioError& e) {
+    const std::string what = e.what();
+    EXPECT_EQ(what.rfind("inline.yaml: order_stream: 10 of the first 10 destinations found no point", 0), 0u) << what;
+    EXPECT_NE(what.find("no room for generated orders"), std::string::npos) << what;
+  }
+  // With no clearance there is room, and every destination is free ground
+  // clear of the boxes.
+  const ScenarioDef roomy = test::scenario(grid_of_boxes(0, 200));
+  const State st(roomy);
+  ASSERT_EQ(st.orders.size(), 200u);
+  for (const Order& o : st.orders) {
+    EXPECT_TRUE(ground_free(st, o.def.destination));
+    EXPECT_TRUE(clear_of_obstacles(st, o.def.destination, roomy.drone.radius));
+  }
+}
+
 }  // namespace
 }  // namespace autodrone::sim

@@ -157,7 +157,9 @@ struct SubmitResult {
 
 class World {
  public:
-  /// Builds the world for a scenario (throws ScenarioError on inconsistent input).
+  /// Builds the world for a scenario. Throws ScenarioError, naming the file and
+  /// field, on input the loader cannot judge alone: an order stream on a map
+  /// that leaves no room for its destinations.
   explicit World(const ScenarioDef& scenario);
   ~World();
   World(World&&) noexcept;

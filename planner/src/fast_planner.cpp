@@ -63,8 +63,6 @@ class FastPlanner final : public PlannerImpl {
     for (std::uint32_t id = 0; id < looked_.size(); ++id) {
       if (!is_node(id)) continue;
       looked_[id] = 1;
-      // A list a query built has no boxes of what its corner sees: rebuilt.
-      if (list_of_[id] != kNoList && !lists_[list_of_[id]].has_sees) drop_edges(id);
       if (list_of_[id] == kNoList) {
         take_slot(id);
         todo.push_back(id);
@@ -78,7 +76,7 @@ class FastPlanner final : public PlannerImpl {
         std::size_t mine = 0;
         constexpr std::size_t kChunk = 256;  // corners a thread takes at a time
         for (std::size_t at; (at = next.fetch_add(kChunk)) < todo.size();)
-          for (std::size_t i = at; i < std::min(todo.size(), at + kChunk); ++i) mine += scan_edges(todo[i], list_of_[todo[i]], true);
+          for (std::size_t i = at; i < std::min(todo.size(), at + kChunk); ++i) mine += scan_edges(todo[i], list_of_[todo[i]]);
         edges += mine;
       } catch (...) {
         next = todo.size();  // the others stop at their next chunk
@@ -98,6 +96,7 @@ class FastPlanner final : public PlannerImpl {
       std::rethrow_exception(failed);
     }
     compute_reach();
+    lists_at_reach_ = live_lists();
     warmed_ = true;
     return detail::elapsed_us(t0);
   }
@@ -108,7 +107,9 @@ class FastPlanner final : public PlannerImpl {
     live_nodes_ -= count_nodes(X0, Y0, X1, Y1);
     occ_.refresh(grid, y0, y1);
     live_nodes_ += count_nodes(X0, Y0, X1, Y1);
-    reach_valid_ = false;  // a reach depends on edges anywhere down its tree: until the next warm_up
+    // A reach depends on edges anywhere down its tree: void until the next
+    // warm_up, or until a cold planner's lists have doubled again.
+    reach_valid_ = false;
     // Lattice points around the changed cells may change class: they start
     // afresh. (Their own scans looked at the change and go below.)
     for (int Y = Y0; Y <= Y1; ++Y)
@@ -147,6 +148,7 @@ class FastPlanner final : public PlannerImpl {
       out.edges = 1;
       return;
     }
+    if (cold_reach_due()) compute_cold_reach();
     heap_().clear();
     q.cones.clear();
     q.free_cones.clear();
@@ -362,11 +364,13 @@ class FastPlanner final : public PlannerImpl {
   }
   // Every corner u sees along a line tangent to the obstacles at both ends,
   // sorted by angle, and the box of cells the scan looked at (for changes).
-  // with_sees: also the boxes of what u sees (for warm_up's reach; a query
-  // building a list on the way does without them).
-  void build_edges(std::uint32_t u, bool with_sees = false) {
+  // Also the boxes of what u sees, for the reach (compute_reach): a query
+  // building a list on the way makes them too, as a cold planner computes
+  // the reach from its queries' lists (since 2026-12-18; they cost no
+  // measurable time).
+  void build_edges(std::uint32_t u) {
     take_slot(u);
-    edge_count_ += scan_edges(u, list_of_[u], with_sees);
+    edge_count_ += scan_edges(u, list_of_[u]);
   }
   // A list slot for u's edges (empty until scan_edges fills it).
   void take_slot(std::uint32_t u) {
@@ -382,12 +386,11 @@ class FastPlanner final : public PlannerImpl {
     list_of_.set(u, slot);
     lists_[slot].owner = u;
     flagged_[u] = 0;
-    reach_valid_ = false;  // the new list has no reach yet
   }
   // Fills u's list in `slot` and returns how many edges it holds. Writes
   // only that slot and thread-local scratch: warm_up runs it on several
   // threads at once.
-  std::size_t scan_edges(std::uint32_t u, std::uint32_t slot, bool with_sees) {
+  std::size_t scan_edges(std::uint32_t u, std::uint32_t slot) {
     EdgeList& l = lists_[slot];
     const Pt pu = pos(u);
     const int W = occ_.width(), H = occ_.height();
@@ -452,20 +455,18 @@ class FastPlanner final : public PlannerImpl {
         next.clear();
         for (const detail::Cone& c : cones) detail::cross_strip(occ_, pu, dir, j, c, corner, next);
         // The children hold every ray that runs free through this strip.
-        if (with_sees)
-          for (const detail::Cone& k : next) {
-            const double lo = k.lo.n / k.lo.d, hi = k.hi.n / k.hi.d;
-            const double xmin = pu.x + std::min(lo * h0, lo * h1), xmax = pu.x + std::max(hi * h0, hi * h1);
-            const int right = dir > 0 ? 0 : 3, left = dir > 0 ? 1 : 2;
-            if (xmax >= pu.x) see(right, std::max(xmin, pu.x), j, xmax, j + 1);
-            if (xmin <= pu.x) see(left, xmin, j, std::min(xmax, pu.x), j + 1);
-          }
+        for (const detail::Cone& k : next) {
+          const double lo = k.lo.n / k.lo.d, hi = k.hi.n / k.hi.d;
+          const double xmin = pu.x + std::min(lo * h0, lo * h1), xmax = pu.x + std::max(hi * h0, hi * h1);
+          const int right = dir > 0 ? 0 : 3, left = dir > 0 ? 1 : 2;
+          if (xmax >= pu.x) see(right, std::max(xmin, pu.x), j, xmax, j + 1);
+          if (xmin <= pu.x) see(left, xmin, j, std::min(xmax, pu.x), j + 1);
+        }
         std::swap(cones, next);
       }
       detail::walk_line(occ_, pu, dir, corner);
       // Along u's own lattice line, as far as one can fly (the walk above
       // stops at the first node).
-      if (!with_sees) continue;
       int end = UX;
       for (int c = dir > 0 ? UX : UX - 1; c >= 0 && c < W && !(occ_.blocked(c, UY - 1) && occ_.blocked(c, UY)); c += dir) {
         end = dir > 0 ? c + 1 : c;
@@ -474,7 +475,6 @@ class FastPlanner final : public PlannerImpl {
       for (int q : {0, 1, 2, 3})
         if ((q == 0 || q == 3) == (dir > 0)) see(q, std::min(UX, end), UY, std::max(UX, end), UY);
     }
-    l.has_sees = with_sees;
     for (std::size_t q = 0; q < 4; ++q)
       l.sees[q] = {static_cast<std::int16_t>(std::floor(seen[q][0])), static_cast<std::int16_t>(std::floor(seen[q][1])),
                    static_cast<std::int16_t>(std::ceil(seen[q][2])), static_cast<std::int16_t>(std::ceil(seen[q][3]))};
@@ -584,6 +584,27 @@ class FastPlanner final : public PlannerImpl {
     }
   }
 
+  // Whether f(v, on_edge, index) holds for one of u's cached edges in the
+  // closed wedge from -> to (as for_each_edge_in_wedge; stops at the first).
+  template <class F>
+  bool any_edge_in_wedge(std::uint32_t u, Pt from, Pt to, F&& f) const {
+    const auto& e = lists_[list_of_[u]].edges;
+    const WedgeKeys w(from, to);
+    auto first_at_least = [&](float a) {
+      return std::lower_bound(e.begin(), e.end(), a, [](const Edge& x, float v) { return x.key < v; });
+    };
+    auto first_above = [&](float a) {
+      return std::upper_bound(e.begin(), e.end(), a, [](float v, const Edge& x) { return v < x.key; });
+    };
+    auto run = [&](auto b, auto end) {
+      for (; b != end; ++b)
+        if (f(b->to & ~kDeadEnd, w.near_bound(b->key), static_cast<std::size_t>(b - e.begin()))) return true;
+      return false;
+    };
+    if (!w.wraps()) return run(first_at_least(w.lo), first_above(w.hi));
+    return run(first_at_least(w.lo < 0 ? w.lo + 4 : w.lo), e.end()) || run(e.begin(), first_above(w.hi >= 4 ? w.hi - 4 : w.hi));
+  }
+
   // Marks u's edges u -> v after which a taut path cannot go on to another
   // corner: v's wedge for that arrival holds none of v's edges. A search
   // then takes such an edge only when D lies in that wedge. (On a cave or
@@ -612,11 +633,9 @@ class FastPlanner final : public PlannerImpl {
     taut_wedge(v, r, pv, from, to);
     const EdgeList& l = lists_[list_of_[v]];
     if (sees_in_wedge(l, from, to)) return true;
-    bool onward = false;
-    for_each_edge_in_wedge(v, from, to, [&](std::uint32_t w, bool on_edge, bool, std::size_t j) {
-      if (!onward && (l.reach.empty() || l.reach[j].holds(dprobe_)) && (!on_edge || taut(v, r, pv, pos(w)))) onward = true;
+    return any_edge_in_wedge(v, from, to, [&](std::uint32_t w, bool on_edge, std::size_t j) {
+      return (l.reach.empty() || l.reach[j].holds(dprobe_)) && (!on_edge || taut(v, r, pv, pos(w)));
     });
-    return onward;
   }
 
   // D may be in sight of l's owner within the wedge from -> to (by the boxes
@@ -640,6 +659,33 @@ class FastPlanner final : public PlannerImpl {
     return bits;
   }
 
+  std::size_t live_lists() const { return lists_.size() - free_lists_.size(); }
+  // A cold planner computes the reach from the lists its queries cached, the
+  // first time once it holds 512 of them (half its corners on a smaller
+  // map), then each time they have doubled. Earlier, most edges lead to a
+  // corner without a list and stay unbounded: 2-14 % of the edges were
+  // bounded at 64-100 lists on the shared maps, 20-60 % at 500-3 000 (only
+  // the random maps stay low). A walk costs O(edges), so all of them
+  // together cost less than twice the last. The reach is sound on a partial
+  // cache: an edge is bounded only when every corner down its tree has its
+  // full list, and a list added later does not change one already there.
+  bool cold_reach_due() const {
+    const std::size_t live = live_lists();
+    return !cold_reach_off_ && live >= std::min<std::size_t>(512, live_nodes_ / 2) && live > 0 && live >= 2 * lists_at_reach_;
+  }
+  void compute_cold_reach() {
+    compute_reach();
+    lists_at_reach_ = live_lists();
+    // Where fewer than 1 edge in 20 is bounded (a random map, whose edges
+    // nearly all lie on through routes), the look-ups cost more than they
+    // skip: the reach is not used, and a cold planner stops computing it.
+    // (The 10 % random map: 0.7-2.6 % bounded; random512-20-0: 1.6 %.)
+    if (bounded_ * 20 < edge_count_) {
+      reach_valid_ = false;
+      cold_reach_off_ = true;
+    }
+  }
+
   // For every cached edge u -> v whose taut ways on all end in dead ends
   // (a finite tree of edges: corners in a pocket or behind a wall's far
   // side), the box that holds every point any corner of the tree sees in the
@@ -657,6 +703,7 @@ class FastPlanner final : public PlannerImpl {
     // edge is a cache miss each). An edge t -> v whose reverse v's list
     // lacks has no arrival, is never done and stays unbounded.
     const std::size_t L = lists_.size();
+    bounded_ = 0;
     std::vector<std::uint32_t> base(L + 1, 0);
     for (std::size_t slot = 0; slot < L; ++slot)
       base[slot + 1] = base[slot] + (lists_[slot].owner == kNoList ? 0 : static_cast<std::uint32_t>(lists_[slot].edges.size()));
@@ -670,8 +717,15 @@ class FastPlanner final : public PlannerImpl {
       EdgeList& l = lists_[slot];
       if (l.owner == kNoList) continue;
       l.reach.clear();  // empty: every edge unbounded (most lists of a random map)
-      flagged_[l.owner] = 1;  // the dead-end bits are set below, for every list at once
-      for (Edge& e : l.edges) e.to &= ~kDeadEnd;
+      // The dead-end bits are set below, for every list at once. A list with
+      // a neighbour still without one is left to flag_dead_ends, which marks
+      // it once that neighbour has a list too.
+      bool all_listed = true;
+      for (Edge& e : l.edges) {
+        e.to &= ~kDeadEnd;
+        all_listed = all_listed && list_of_[e.to] != kNoList;
+      }
+      flagged_[l.owner] = all_listed;
       for (std::uint32_t j = 0; j < l.edges.size(); ++j) {
         const std::uint32_t n = count_continuations(l.edges[j].to, l.owner);
         pending[base[slot] + j] = n;
@@ -692,7 +746,7 @@ class FastPlanner final : public PlannerImpl {
       taut_wedge(v, pt, pv, from, to);
       for_each_edge_in_wedge(v, from, to, [&](std::uint32_t w, bool on_edge, bool, std::size_t) {
         if (on_edge && !taut(v, pt, pv, pos(w))) return;
-        const std::uint32_t k = edge_index(w, v);  // the arrival at w from v
+        const std::uint32_t k = list_of_[w] == kNoList ? kNoList : edge_index(w, v);  // the arrival at w from v
         const std::uint32_t p = k == kNoList ? 0 : pending[base[list_of_[w]] + k];
         if (!(p & kDone)) bounded = false;  // (cannot happen: this arrival counted it)
         else r.add(boxes[p & ~kDone]);
@@ -707,6 +761,7 @@ class FastPlanner final : public PlannerImpl {
       // a path from v leaves t by (the same bend reversed), confirmed the way
       // count_continuations counted it. The arrival at t from s is t's edge
       // to s, so its index is s's place in t's list.
+      if (list_of_[t] == kNoList) continue;
       const std::uint32_t tv = edge_index(t, v);
       if (tv == kNoList) continue;
       const std::uint32_t ts = list_of_[t];
@@ -724,6 +779,7 @@ class FastPlanner final : public PlannerImpl {
     // end is one: its box came from its sight alone).
     auto edge_of = [&](std::uint32_t slot, std::uint32_t j) -> std::pair<EdgeList*, std::uint32_t> {
       const std::uint32_t v = lists_[slot].owner, u = lists_[slot].edges[j].to & ~kDeadEnd;
+      if (list_of_[u] == kNoList) return std::pair<EdgeList*, std::uint32_t>{nullptr, kNoList};
       const std::uint32_t i = edge_index(u, v);
       return {i == kNoList ? nullptr : &lists_[list_of_[u]], i};
     };
@@ -736,6 +792,7 @@ class FastPlanner final : public PlannerImpl {
         if (!lu) continue;
         if (lu->reach.empty()) lu->reach.assign(lu->edges.size(), Reach{});
         lu->reach[i] = boxes[p & ~kDone];
+        ++bounded_;
       }
     }
     // Dead ends (as flag_dead_ends marks them: the reverse edge is in v's
@@ -933,8 +990,7 @@ class FastPlanner final : public PlannerImpl {
   struct EdgeList {
     std::uint32_t owner = 0;  // node whose edges these are, kNoList once freed
     std::vector<Edge> edges;
-    std::array<Reach, 4> sees;  // what the owner sees in each closed quadrant (if has_sees)
-    bool has_sees = false;
+    std::array<Reach, 4> sees;  // what the owner sees in each closed quadrant
     std::vector<Reach> reach;   // per edge, while reach_valid_ (compute_reach)
   };
   // Top bit of Edge::to (node ids stay below 2^31): the edge leads to a dead end.
@@ -958,6 +1014,9 @@ class FastPlanner final : public PlannerImpl {
   std::vector<std::uint32_t> free_lists_;
   std::size_t edge_count_ = 0;
   bool reach_valid_ = false;  // every list's reach is up to date
+  std::size_t lists_at_reach_ = 0;  // lists held when the reach was last computed
+  std::size_t bounded_ = 0;         // edges the last compute_reach bounded
+  bool cold_reach_off_ = false;     // the reach bounded too few edges here: a cold planner stops computing it
   bool warmed_ = false;       // warm_up() ran (dead ends are then kept marked)
   // Per-query scratch: one per thread, shared by every planner on it, sized
   // to the largest map seen and reused (Detour's way: a fresh planner

@@ -1,6 +1,8 @@
 // The planner on random small maps and endpoints, against its invariants: the
 // path is free in the grid, starts at S and ends at D, is no shorter than the
-// straight line; both methods agree; a warmed-up planner agrees with a cold one.
+// straight line; both methods agree; a warmed-up planner agrees with a cold one,
+// also on the queries that follow on the same cold planner (its caches, and
+// the reach it computes from them, filling as they run).
 #include "autodrone/planner/planner.hpp"
 
 #include "fuzz_common.hpp"
@@ -41,5 +43,14 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   std::string why;
   require(ap::path_is_free(g, a.waypoints, squeeze, &why), "a path through an obstacle: " + why);
   require(ap::path_is_free(g, c.waypoints, squeeze, &why), "a warmed-up path through an obstacle: " + why);
+  // More queries on the same cold planner, from the rest of the input.
+  for (int k = 0; k < 12 && in.left() > 0; ++k) {
+    const ap::Vec2 s2 = point(), d2 = point();
+    const ap::PlanResult x = fast.plan(s2, d2), y = warm.plan(s2, d2);
+    require(x.status == y.status, std::string("a cold planner's later query disagrees on the status: ") + ap::to_string(x.status) + ", " + ap::to_string(y.status));
+    if (!x.found()) continue;
+    require(std::abs(x.length - y.length) < 1e-9, "a cold planner's later query disagrees on the length");
+    require(ap::path_is_free(g, x.waypoints, squeeze, &why), "a cold planner's later path through an obstacle: " + why);
+  }
   return 0;
 }

@@ -79,33 +79,51 @@ TEST(FastPlanner, SearchStaysNearTheOptimalPath) {
   EXPECT_LE(r.expanded, 4u);  // the A* key keeps the search off the cluttered half
 }
 
+// S below a wall of pockets, D above it: the way runs through the gap at
+// the right. The teeth between the pockets face D, so a plain A* tries them;
+// once every list down a pocket is known, its edges carry the box of all
+// they can lead to, and D is outside it.
+const char* const kPockets =
+    "..........................\n"
+    "########################..\n"
+    "#.#.#.#.#.#.#.#.#.#.#.#...\n"
+    "#.#.#.#.#.#.#.#.#.#.#.#...\n"
+    "#.#.#.#.#.#.#.#.#.#.#.#...\n"
+    "..........................\n"
+    "..........................\n";
+
 TEST(FastPlanner, WarmUpSkipsPocketsThatCannotLeadToD) {
-  // S below a wall of pockets, D above it: the way runs through the gap at
-  // the right. The teeth between the pockets face D, so a plain A* tries
-  // them; after warm_up() their edges carry the box of all they can lead to,
-  // and D is outside it.
-  const ap::Grid grid = ap::Grid::parse_ascii(
-      "..........................\n"
-      "########################..\n"
-      "#.#.#.#.#.#.#.#.#.#.#.#...\n"
-      "#.#.#.#.#.#.#.#.#.#.#.#...\n"
-      "#.#.#.#.#.#.#.#.#.#.#.#...\n"
-      "..........................\n"
-      "..........................\n",
-      "pockets");
+  const ap::Grid grid = ap::Grid::parse_ascii(kPockets, "pockets");
   const ap::Vec2 s(0.5, 0.5), d(0.5, 6.5);
-  ap::Planner warm(grid);
+  ap::Planner warm(grid), cold(grid);
   warm.warm_up();
-  ap::Planner lazy(grid);  // the same edges, cached by earlier queries
-  for (int i = 0; i < 3; ++i) lazy.plan(s, d);
-  const ap::PlanResult a = warm.plan(s, d), b = lazy.plan(s, d);
+  const ap::PlanResult a = warm.plan(s, d), b = cold.plan(s, d);
   ASSERT_TRUE(a.found());
   ASSERT_TRUE(b.found());
   const reference::Graph ref(reference::Map::from(grid), true);
   EXPECT_NEAR(a.length, ref.shortest(s, d), 1e-9);
   EXPECT_NEAR(b.length, a.length, 1e-9);
-  EXPECT_LT(a.expanded, b.expanded);
+  EXPECT_LT(a.expanded, b.expanded);  // the cold planner's cones try the teeth
   EXPECT_LE(a.expanded, 4u);
+}
+
+TEST(FastPlanner, AColdPlannerSkipsThePocketsOnceItsQueriesHaveCachedThem) {
+  // No warm_up: the lists come from the queries' own second expansions, and
+  // the reach is computed from them once they cover half the corners.
+  const ap::Grid grid = ap::Grid::parse_ascii(kPockets, "pockets");
+  const ap::Vec2 s(0.5, 0.5), d(0.5, 6.5);
+  ap::Planner warm(grid), cold(grid);
+  warm.warm_up();
+  const ap::PlanResult want = warm.plan(s, d);
+  const std::size_t first = cold.plan(s, d).expanded;
+  // Queries from the back of every pocket out to D, twice each.
+  for (int k = 0; k < 2; ++k)
+    for (int x = 1; x < 23; x += 2) cold.plan({x + 0.5, 4.5}, d);
+  const ap::PlanResult got = cold.plan(s, d);
+  ASSERT_TRUE(got.found());
+  EXPECT_NEAR(got.length, want.length, 1e-9);
+  EXPECT_GT(first, want.expanded);
+  EXPECT_EQ(got.expanded, want.expanded);
 }
 
 TEST(FastPlanner, UnreachableIsAStatus) {

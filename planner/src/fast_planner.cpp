@@ -452,16 +452,20 @@ class FastPlanner final : public PlannerImpl {
         }
         box.y0 = std::min(box.y0, j);
         box.y1 = std::max(box.y1, j + 1);
+        // What u sees in this row: the parts of its free runs that the rays
+        // arriving at its near line enter, not only what the rays running
+        // free through the whole row (the children) cover. A ray cut inside
+        // the row sees it up to the cut, and a D there, just short of a
+        // blocked cell, is in sight. (While only the children counted, 2
+        // queries of 1 780 on random512-20-0 came out longer.) The near line
+        // itself was seen from the row before.
+        const int right = dir > 0 ? 0 : 3, left = dir > 0 ? 1 : 2;
+        auto seen_in_row = [&](double x0, double x1) {
+          if (x1 >= pu.x) see(right, std::max(x0, pu.x), j, x1, j + 1);
+          if (x0 <= pu.x) see(left, x0, j, std::min(x1, pu.x), j + 1);
+        };
         next.clear();
-        for (const detail::Cone& c : cones) detail::cross_strip(occ_, pu, dir, j, c, corner, next);
-        // The children hold every ray that runs free through this strip.
-        for (const detail::Cone& k : next) {
-          const double lo = k.lo.n / k.lo.d, hi = k.hi.n / k.hi.d;
-          const double xmin = pu.x + std::min(lo * h0, lo * h1), xmax = pu.x + std::max(hi * h0, hi * h1);
-          const int right = dir > 0 ? 0 : 3, left = dir > 0 ? 1 : 2;
-          if (xmax >= pu.x) see(right, std::max(xmin, pu.x), j, xmax, j + 1);
-          if (xmin <= pu.x) see(left, xmin, j, std::min(xmax, pu.x), j + 1);
-        }
+        for (const detail::Cone& c : cones) detail::cross_strip(occ_, pu, dir, j, c, corner, next, seen_in_row);
         std::swap(cones, next);
       }
       detail::walk_line(occ_, pu, dir, corner);

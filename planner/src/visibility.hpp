@@ -6,6 +6,7 @@
 
 #include "autodrone/planner/grid.hpp"
 
+#include <cstddef>
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -129,9 +130,12 @@ struct Cone {
 
 /// Takes cone c from root r across cell row j (dir +1 upwards, -1 downwards):
 /// appends its children to `out` and calls corner(X, Y) for the obstacle
-/// corners on their boundaries (see visibility_scan.inl).
-template <class Corner>
-void cross_strip(const Occupancy& occ, Pt r, int dir, int j, const Cone& c, Corner& corner, std::vector<Cone>& out);
+/// corners on their boundaries (see visibility_scan.inl). With `seen`, also
+/// calls seen(x0, x1) for each free run of the row that rays of c arriving at
+/// its near line enter: x0..x1 (cell units) holds every point of the row
+/// they reach there, also those of rays cut inside the row.
+template <class Corner, class Seen = std::nullptr_t>
+void cross_strip(const Occupancy& occ, Pt r, int dir, int j, const Cone& c, Corner& corner, std::vector<Cone>& out, Seen seen = nullptr);
 
 /// Walks the lattice line through r along +x (dir 1) or -x (dir -1) while it is
 /// passable, calling corner(X, Y) for the lattice points passed that touch an

@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <type_traits>
 
 namespace autodrone::planner::detail {
@@ -33,8 +34,8 @@ inline bool cone_contains(const Cone& c, Slope s) {
 /// bend at is one of these (a corner strictly inside a cone has free cells on
 /// both sides of the ray through it), reported by the crossing of the row its
 /// obstacle cell lies in.
-template <class Corner>
-void cross_strip(const Occupancy& occ, Pt r, int dir, int j, const Cone& c, Corner& corner, std::vector<Cone>& out) {
+template <class Corner, class Seen>
+void cross_strip(const Occupancy& occ, Pt r, int dir, int j, const Cone& c, Corner& corner, std::vector<Cone>& out, Seen seen) {
   const double ylo = dir > 0 ? std::max(r.y, static_cast<double>(j)) : std::min(r.y, static_cast<double>(j + 1));
   const double yhi = dir > 0 ? j + 1.0 : static_cast<double>(j);
   const double h0 = std::abs(ylo - r.y), h1 = std::abs(yhi - r.y);
@@ -55,7 +56,19 @@ void cross_strip(const Occupancy& occ, Pt r, int dir, int j, const Cone& c, Corn
   // turning point; then corners further along the same bound ray are not
   // reported (see Cone::lo_seen). A void one is told of every corner.
   constexpr bool chains = std::is_same_v<decltype(corner(0, 0)), bool>;
+  // The rays' x on the near line (from a root on it, the root's own x).
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  const double near_lo = h0 > 0 ? (c.lo.d > 0 ? r.x + c.lo.n / c.lo.d * h0 : -kInf) : r.x;
+  const double near_hi = h0 > 0 ? (c.hi.d > 0 ? r.x + c.hi.n / c.hi.d * h0 : kInf) : r.x;
+  // The cone's extent over the whole strip, exact (xmin and xmax above are
+  // loose, and from a root on the near line only its own x).
+  const double ext_lo = c.lo.d > 0 ? r.x + std::min(c.lo.n / c.lo.d * h0, c.lo.n / c.lo.d * h1) : -kInf;
+  const double ext_hi = c.hi.d > 0 ? r.x + std::max(c.hi.n / c.hi.d * h0, c.hi.n / c.hi.d * h1) : kInf;
   for (; it != runs.end() && it->begin <= xmax; ++it) {
+    // A ray arriving in this run goes on inside the row within it, up to the
+    // far line (a child's) or to the run's side.
+    if constexpr (!std::is_same_v<Seen, std::nullptr_t>)
+      if (near_lo <= it->end && near_hi >= it->begin) seen(std::max<double>(it->begin, ext_lo), std::min<double>(it->end, ext_hi));
     Cone k = c;
     auto raise_lo = [&](Slope s) {
       if (slope_less(k.lo, s)) { k.lo = s; k.lo_open = false; k.lo_seen = false; }

@@ -65,6 +65,35 @@ TEST(FastPlanner, AWarmUpOnSeveralThreadsGivesTheSameAnswers) {
   }
 }
 
+TEST(FastPlanner, AWarmedUpPlannerGivesAFreshOnesLengths) {
+  // The reach's boxes of what a corner sees must hold every point it sees,
+  // also a D inside a row whose ray from the corner is cut just past D:
+  // else a search skips the corner's straight segment to D (found on
+  // random512-20-0, 2 queries of 1 780 longer than they should be).
+  std::mt19937_64 rng(44);
+  std::uniform_real_distribution<double> unit(0, 1);
+  int compared = 0;
+  for (int m = 0; m < 40; ++m) {
+    const int w = 100 + int(60 * unit(rng)), h = 100 + int(60 * unit(rng));
+    const ap::Grid grid = reference::random_grid(rng, w, h, 0.2);
+    for (bool squeeze : {true, false}) {
+      ap::Planner warm(grid, {ap::Method::fast, squeeze});
+      warm.warm_up();
+      for (int q = 0; q < 100; ++q) {
+        // Endpoints at cell centres, as the .scen queries put them.
+        const ap::Vec2 a(std::floor(unit(rng) * w) + 0.5, std::floor(unit(rng) * h) + 0.5), b(std::floor(unit(rng) * w) + 0.5, std::floor(unit(rng) * h) + 0.5);
+        ap::Planner fresh(grid, {ap::Method::fast, squeeze});
+        const ap::PlanResult want = fresh.plan(a, b), got = warm.plan(a, b);
+        ASSERT_EQ(got.status, want.status);
+        if (!want.found()) continue;
+        ASSERT_NEAR(got.length, want.length, 1e-9) << "map " << m << " query " << q << (squeeze ? " squeeze" : " no squeeze");
+        ++compared;
+      }
+    }
+  }
+  EXPECT_GT(compared, 2000);
+}
+
 TEST(FastPlanner, SearchStaysNearTheOptimalPath) {
   // Thousands of obstacle corners on the left; the query runs along the right.
   ap::Grid grid(200, 200, 1.0);

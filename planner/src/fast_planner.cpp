@@ -68,34 +68,20 @@ class FastPlanner final : public PlannerImpl {
         todo.push_back(id);
       }
     }
-    std::atomic<std::size_t> next{0}, edges{0};
-    std::mutex failed_lock;
-    std::exception_ptr failed;  // the first scan that threw (std::bad_alloc): rethrown here
-    auto work = [&] {
-      try {
-        std::size_t mine = 0;
-        constexpr std::size_t kChunk = 256;  // corners a thread takes at a time
-        for (std::size_t at; (at = next.fetch_add(kChunk)) < todo.size();)
-          for (std::size_t i = at; i < std::min(todo.size(), at + kChunk); ++i) mine += scan_edges(todo[i], list_of_[todo[i]]);
-        edges += mine;
-      } catch (...) {
-        next = todo.size();  // the others stop at their next chunk
-        const std::lock_guard<std::mutex> hold(failed_lock);
-        if (!failed) failed = std::current_exception();
-      }
-    };
-    std::vector<std::thread> helpers;
-    for (unsigned k = 1; k < std::max(1u, threads); ++k) helpers.emplace_back(work);
-    work();
-    for (std::thread& t : helpers) t.join();
-    edge_count_ += edges;
-    if (failed) {
+    std::atomic<std::size_t> edges{0};
+    try {
+      for_chunks(todo.size(), threads, [&](std::size_t i0, std::size_t i1) {
+        for (std::size_t i = i0; i < i1; ++i) edges += scan_edges(todo[i], list_of_[todo[i]]);
+      });
+    } catch (...) {  // std::bad_alloc
       // Lists half made would hide edges from searches: none of them stay,
       // and the planner goes on as a cold one.
+      edge_count_ += edges;
       for (std::uint32_t id : todo) drop_edges(id);
-      std::rethrow_exception(failed);
+      throw;
     }
-    compute_reach();
+    edge_count_ += edges;
+    compute_reach(threads);
     lists_at_reach_ = live_lists();
     warmed_ = true;
     return detail::elapsed_us(t0);
@@ -663,6 +649,30 @@ class FastPlanner final : public PlannerImpl {
     return bits;
   }
 
+  // f(begin, end) over [0, n) in chunks of kChunk, on `threads` threads (this
+  // one among them). The first exception a chunk throws (std::bad_alloc) is
+  // rethrown here once all have stopped.
+  static constexpr std::size_t kChunk = 256;
+  template <class F>
+  static void for_chunks(std::size_t n, unsigned threads, F&& f) {
+    std::atomic<std::size_t> next{0};
+    std::mutex failed_lock;
+    std::exception_ptr failed;
+    auto work = [&] {
+      try {
+        for (std::size_t at; (at = next.fetch_add(kChunk)) < n;) f(at, std::min(n, at + kChunk));
+      } catch (...) {
+        next = n;
+        const std::lock_guard<std::mutex> hold(failed_lock);
+        if (!failed) failed = std::current_exception();
+      }
+    };
+    std::vector<std::thread> helpers;
+    for (unsigned k = 1; k < std::max(1u, threads); ++k) helpers.emplace_back(work);
+    work();
+    for (std::thread& t : helpers) t.join();
+    if (failed) std::rethrow_exception(failed);
+  }
   std::size_t live_lists() const { return lists_.size() - free_lists_.size(); }
   // A cold planner computes the reach from the lists its queries cached, the
   // first time once it holds 512 of them (half its corners on a smaller
@@ -697,8 +707,8 @@ class FastPlanner final : public PlannerImpl {
   // that box. Found from the dead ends back: an edge is done once all its
   // continuations are; edges on cycles (the map's through routes) stay
   // unbounded. Lattice coordinates are kept in 16 bits: larger maps go
-  // without.
-  void compute_reach() {
+  // without. Its first passes run on `threads` threads.
+  void compute_reach(unsigned threads = 1) {
     reach_valid_ = false;
     if (occ_.width() >= 32767 || occ_.height() >= 32767) return;
     // The work is done per arrival: "at v from t" is v's own edge v -> t
@@ -715,27 +725,55 @@ class FastPlanner final : public PlannerImpl {
     // index (only the bounded few need a box: 4 bytes an edge in all).
     constexpr std::uint32_t kDone = 0x80000000u;
     std::vector<std::uint32_t> pending(base[L]);
+    // Per edge u -> t (at base[slot of u] + j): the index of t -> u in t's
+    // list, or kNoList; found when the walk below first needs it (it asks
+    // for the same ones many times).
+    constexpr std::uint32_t kUnknown = 0xfffffffeu;
+    std::vector<std::uint32_t> rev(base[L], kUnknown);
+    auto reverse_of = [&](std::size_t slot, std::uint32_t j) {
+      std::uint32_t& r = rev[base[slot] + j];
+      if (r == kUnknown) {
+        const std::uint32_t t = lists_[slot].edges[j].to & ~kDeadEnd;
+        r = list_of_[t] == kNoList ? kNoList : edge_index(t, lists_[slot].owner);
+      }
+      return r;
+    };
     std::vector<Reach> boxes;
     std::vector<std::pair<std::uint32_t, std::uint32_t>> ready, dead;  // (slot of v, index of t in v's list)
-    for (std::uint32_t slot = 0; slot < L; ++slot) {
-      EdgeList& l = lists_[slot];
-      if (l.owner == kNoList) continue;
-      l.reach.clear();  // empty: every edge unbounded (most lists of a random map)
-      // The dead-end bits are set below, for every list at once. A list with
-      // a neighbour still without one is left to flag_dead_ends, which marks
-      // it once that neighbour has a list too.
-      bool all_listed = true;
-      for (Edge& e : l.edges) {
-        e.to &= ~kDeadEnd;
-        all_listed = all_listed && list_of_[e.to] != kNoList;
+    // Clear first (the dead-end bits: the counting below reads every list).
+    for_chunks(L, threads, [&](std::size_t s0, std::size_t s1) {
+      for (std::size_t slot = s0; slot < s1; ++slot) {
+        EdgeList& l = lists_[slot];
+        if (l.owner == kNoList) continue;
+        l.reach.clear();  // empty: every edge unbounded (most lists of a random map)
+        // The dead-end bits are set below, for every list at once. A list with
+        // a neighbour still without one is left to flag_dead_ends, which marks
+        // it once that neighbour has a list too.
+        bool all_listed = true;
+        for (Edge& e : l.edges) {
+          e.to &= ~kDeadEnd;
+          all_listed = all_listed && list_of_[e.to] != kNoList;
+        }
+        flagged_[l.owner] = all_listed;
       }
-      flagged_[l.owner] = all_listed;
-      for (std::uint32_t j = 0; j < l.edges.size(); ++j) {
-        const std::uint32_t n = count_continuations(l.edges[j].to, l.owner);
-        pending[base[slot] + j] = n;
-        if (n == 0) ready.emplace_back(slot, j);
+    });
+    // Each chunk's dead ends apart, joined in slot order after: the walk
+    // below runs the same for any number of threads.
+    std::vector<std::vector<std::pair<std::uint32_t, std::uint32_t>>> chunk_ready((L + kChunk - 1) / kChunk);
+    for_chunks(L, threads, [&](std::size_t s0, std::size_t s1) {
+      auto& mine = chunk_ready[s0 / kChunk];
+      for (std::size_t slot = s0; slot < s1; ++slot) {
+        const EdgeList& l = lists_[slot];
+        if (l.owner == kNoList) continue;
+        for (std::uint32_t j = 0; j < l.edges.size(); ++j) {
+          const std::uint32_t t = l.edges[j].to;
+          const std::uint32_t n = count_continuations(t, l.owner);
+          pending[base[slot] + j] = n;
+          if (n == 0) mine.emplace_back(static_cast<std::uint32_t>(slot), j);
+        }
       }
-    }
+    });
+    for (const auto& c : chunk_ready) ready.insert(ready.end(), c.begin(), c.end());
     dead = ready;
     while (!ready.empty()) {
       const auto [slot, j] = ready.back();
@@ -748,9 +786,9 @@ class FastPlanner final : public PlannerImpl {
       const Pt pt = pos(t), pv = pos(v);
       Pt from, to;
       taut_wedge(v, pt, pv, from, to);
-      for_each_edge_in_wedge(v, from, to, [&](std::uint32_t w, bool on_edge, bool, std::size_t) {
+      for_each_edge_in_wedge(v, from, to, [&](std::uint32_t w, bool on_edge, bool, std::size_t i) {
         if (on_edge && !taut(v, pt, pv, pos(w))) return;
-        const std::uint32_t k = list_of_[w] == kNoList ? kNoList : edge_index(w, v);  // the arrival at w from v
+        const std::uint32_t k = reverse_of(slot, static_cast<std::uint32_t>(i));  // the arrival at w from v
         const std::uint32_t p = k == kNoList ? 0 : pending[base[list_of_[w]] + k];
         if (!(p & kDone)) bounded = false;  // (cannot happen: this arrival counted it)
         else r.add(boxes[p & ~kDone]);
@@ -765,8 +803,7 @@ class FastPlanner final : public PlannerImpl {
       // a path from v leaves t by (the same bend reversed), confirmed the way
       // count_continuations counted it. The arrival at t from s is t's edge
       // to s, so its index is s's place in t's list.
-      if (list_of_[t] == kNoList) continue;
-      const std::uint32_t tv = edge_index(t, v);
+      const std::uint32_t tv = reverse_of(slot, j);
       if (tv == kNoList) continue;
       const std::uint32_t ts = list_of_[t];
       const float key_tv = lists_[ts].edges[tv].key;
@@ -782,9 +819,7 @@ class FastPlanner final : public PlannerImpl {
     // arrival at v from u. Only bounded arrivals are looked up (every dead
     // end is one: its box came from its sight alone).
     auto edge_of = [&](std::uint32_t slot, std::uint32_t j) -> std::pair<EdgeList*, std::uint32_t> {
-      const std::uint32_t v = lists_[slot].owner, u = lists_[slot].edges[j].to & ~kDeadEnd;
-      if (list_of_[u] == kNoList) return std::pair<EdgeList*, std::uint32_t>{nullptr, kNoList};
-      const std::uint32_t i = edge_index(u, v);
+      const std::uint32_t u = lists_[slot].edges[j].to & ~kDeadEnd, i = reverse_of(slot, j);
       return {i == kNoList ? nullptr : &lists_[list_of_[u]], i};
     };
     for (std::uint32_t slot = 0; slot < L; ++slot) {

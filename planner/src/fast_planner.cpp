@@ -776,7 +776,7 @@ class FastPlanner final : public PlannerImpl {
     for (const auto& c : chunk_ready) ready.insert(ready.end(), c.begin(), c.end());
     dead = ready;
     while (!ready.empty()) {
-      const auto [slot, j] = ready.back();
+      const std::uint32_t slot = ready.back().first, j = ready.back().second;
       ready.pop_back();
       const EdgeList& lv = lists_[slot];
       const std::uint32_t v = lv.owner, t = lv.edges[j].to & ~kDeadEnd;

@@ -83,7 +83,13 @@ int main(int argc, char** argv) {
     }
     for (const auto& [choice, name] : methods) {
       std::fprintf(stderr, "  %s with %s ...\n", sc.name.c_str(), name);
-      const Row r = run(sc, choice, name);
+      Row r;
+      try {
+        r = run(sc, choice, name);
+      } catch (const sim::ScenarioError& e) {  // what only the world can judge (an order stream with no room)
+        std::fprintf(stderr, "autodrone-bench-altitude: %s\n", e.what());
+        return 1;
+      }
       std::printf("%-12s %-13s %4d/%-4d %9.1f %9.2f %8.3f %7d %8d %5d/%-3d %6.0fus %6.1f\n", r.scenario.c_str(), r.method.c_str(), r.delivered,
                   r.orders, r.flight_s, r.energy_wh, r.greedy_p95, r.altitude_changes, r.no_plane, r.collisions, r.losses, r.planner_p99_us, r.wall_s);
       std::fflush(stdout);

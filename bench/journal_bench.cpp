@@ -13,6 +13,7 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <memory>
 #include <vector>
 
 namespace server = autodrone::server;
@@ -49,12 +50,20 @@ int main(int argc, char** argv) {
                 1e6 / us[us.size() / 2]);
   }
   // A journaled run of the scenario, then its replay.
-  const sim::ScenarioDef def = sim::load_scenario(scenario);
+  sim::ScenarioDef def;
+  std::unique_ptr<sim::World> live;
+  try {
+    def = sim::load_scenario(scenario);
+    live = std::make_unique<sim::World>(def);  // may refuse what only a world can judge
+  } catch (const sim::ScenarioError& e) {
+    std::fprintf(stderr, "autodrone-bench-journal: %s\n", e.what());
+    return 2;
+  }
   const std::filesystem::path file = std::filesystem::path(dir) / "journal-bench-run.jsonl";
   double live_s = 0;
   std::uint64_t steps = 0;
   {
-    sim::World world(def);
+    sim::World& world = *live;
     server::JournalWriter w(file, {scenario, server::file_crc(scenario), def.seed}, server::JournalSync::none);
     std::uint64_t events = 0;
     const auto t0 = Clock::now();

@@ -548,34 +548,10 @@ class FastPlanner final : public PlannerImpl {
   }
 
   // Cached edges of u in the closed wedge from -> to (counter-clockwise, < 180
-  // degrees): f(v, on_edge). The key range is widened past float rounding;
-  // on_edge marks the edges near the wedge's two bounds, which the caller
-  // tests for tautness exactly (every direction strictly inside is taut).
-  template <class F>
-  void for_each_edge_in_wedge(std::uint32_t u, Pt from, Pt to, F&& f) const {
-    const auto& e = lists_[list_of_[u]].edges;
-    const WedgeKeys w(from, to);
-    const float lo = w.lo, hi = w.hi;
-    auto first_at_least = [&](float a) {
-      return std::lower_bound(e.begin(), e.end(), a, [](const Edge& x, float v) { return x.key < v; });
-    };
-    auto first_above = [&](float a) {
-      return std::upper_bound(e.begin(), e.end(), a, [](float v, const Edge& x) { return v < x.key; });
-    };
-    auto run = [&](auto b, auto end) {
-      for (; b != end; ++b)
-        f(b->to & ~kDeadEnd, w.near_bound(b->key), (b->to & kDeadEnd) != 0, static_cast<std::size_t>(b - e.begin()));
-    };
-    if (!w.wraps()) {
-      run(first_at_least(lo), first_above(hi));
-    } else {  // the wedge wraps through +x
-      run(first_at_least(lo < 0 ? lo + 4 : lo), e.end());
-      run(e.begin(), first_above(hi >= 4 ? hi - 4 : hi));
-    }
-  }
-
-  // Whether f(v, on_edge, index) holds for one of u's cached edges in the
-  // closed wedge from -> to (as for_each_edge_in_wedge; stops at the first).
+  // degrees): f(v, on_edge, dead_end, index), until f returns true; returns
+  // whether it did. The key range is widened past float rounding; on_edge
+  // marks the edges near the wedge's two bounds, which the caller tests for
+  // tautness exactly (every direction strictly inside is taut).
   template <class F>
   bool any_edge_in_wedge(std::uint32_t u, Pt from, Pt to, F&& f) const {
     const auto& e = lists_[list_of_[u]].edges;
@@ -588,11 +564,20 @@ class FastPlanner final : public PlannerImpl {
     };
     auto run = [&](auto b, auto end) {
       for (; b != end; ++b)
-        if (f(b->to & ~kDeadEnd, w.near_bound(b->key), static_cast<std::size_t>(b - e.begin()))) return true;
+        if (f(b->to & ~kDeadEnd, w.near_bound(b->key), (b->to & kDeadEnd) != 0, static_cast<std::size_t>(b - e.begin()))) return true;
       return false;
     };
     if (!w.wraps()) return run(first_at_least(w.lo), first_above(w.hi));
+    // The wedge wraps through +x.
     return run(first_at_least(w.lo < 0 ? w.lo + 4 : w.lo), e.end()) || run(e.begin(), first_above(w.hi >= 4 ? w.hi - 4 : w.hi));
+  }
+  // Every one of them: f(v, on_edge, dead_end, index).
+  template <class F>
+  void for_each_edge_in_wedge(std::uint32_t u, Pt from, Pt to, F&& f) const {
+    any_edge_in_wedge(u, from, to, [&](std::uint32_t v, bool on_edge, bool dead_end, std::size_t i) {
+      f(v, on_edge, dead_end, i);
+      return false;
+    });
   }
 
   // Marks u's edges u -> v after which a taut path cannot go on to another
@@ -623,7 +608,7 @@ class FastPlanner final : public PlannerImpl {
     taut_wedge(v, r, pv, from, to);
     const EdgeList& l = lists_[list_of_[v]];
     if (sees_in_wedge(l, from, to)) return true;
-    return any_edge_in_wedge(v, from, to, [&](std::uint32_t w, bool on_edge, std::size_t j) {
+    return any_edge_in_wedge(v, from, to, [&](std::uint32_t w, bool on_edge, bool, std::size_t j) {
       return (l.reach.empty() || l.reach[j].holds(dprobe_)) && (!on_edge || taut(v, r, pv, pos(w)));
     });
   }

@@ -7,8 +7,9 @@
 #   journal_kill_test.sh SERVER SOURCE_DIR WORK [RANDOM_SEED]
 set -u
 SERVER=$1 SRC=$2 WORK=$3
-RANDOM=${4:-$(date +%s)}
-echo "random seed $RANDOM"
+seed=${4:-$(date +%s)}
+RANDOM=$seed
+echo "random seed $seed"
 rm -rf "$WORK" && mkdir -p "$WORK"
 fail() { echo "FAIL: $*" >&2; exit 1; }
 S=$WORK/city.yaml
@@ -34,9 +35,15 @@ for k in 1 2 3; do
   pid=$!
 done
 wait $pid || fail "the last resumed run: $(cat "$WORK/run3.out")"
-grep -q "resumed .*j.jsonl at t = " "$WORK/run1.out" || fail "no resume line: $(cat "$WORK/run1.out")"
-grep -q "j.jsonl: line [0-9]* is cut (35 bytes after byte [0-9]*): read up to the last whole record" "$WORK/run2.out" ||
-  fail "the cut record was not named: $(cat "$WORK/run2.out")"
+# A kill may land while a resumed run still replays the journal (under a
+# sanitizer on a loaded machine its start can take a second): then that run
+# has not said it resumed yet, and the next one resumes from the same place.
+# The last run always gets that far.
+grep -q "resumed .*j.jsonl at t = " "$WORK/run3.out" || fail "no resume line: $(cat "$WORK/run3.out")"
+# The cut record is named by the first run that reads the journal after it
+# was cut (run 2, or run 3 if run 2 was killed before it read it).
+grep -q "j.jsonl: line [0-9]* is cut (35 bytes after byte [0-9]*): read up to the last whole record" "$WORK/run2.out" "$WORK/run3.out" ||
+  fail "the cut record was not named: $(cat "$WORK/run2.out" "$WORK/run3.out")"
 cmp -s "$WORK/ref.jsonl" "$WORK/run.jsonl" || fail "the event log after three kills differs from the uninterrupted one"
 for f in delivered rejected orders collisions separation_losses failures; do
   a=$(grep -o "\"$f\": [0-9]*" "$WORK/ref.json" | head -1) b=$(grep -o "\"$f\": [0-9]*" "$WORK/run.json" | head -1)

@@ -25,6 +25,7 @@
 #include <string>
 #include <thread>
 #include <limits>
+#include <queue>
 
 namespace autodrone::planner {
 namespace {
@@ -35,7 +36,8 @@ class FastPlanner final : public PlannerImpl {
  public:
   // A node is named by its lattice index Y * (W + 1) + X, so a map's node data
   // is the occupancy's own corner masks and building one allocates two arrays.
-  FastPlanner(const Grid& grid, bool allow_squeeze) : occ_(grid, allow_squeeze) {
+  FastPlanner(const Grid& grid, bool allow_squeeze, int landmarks) : occ_(grid, allow_squeeze) {
+    landmarks_ = std::clamp(landmarks, 0, kMaxLandmarks);
     const std::size_t points = static_cast<std::size_t>(occ_.width() + 1) * static_cast<std::size_t>(occ_.height() + 1);
     // Search ids share 32 bits with the cone flag, and row_of needs v < 2^31.
     if (points + 2 >= kConeBit)
@@ -51,6 +53,17 @@ class FastPlanner final : public PlannerImpl {
   }
 
   const detail::Occupancy& occupancy() const override { return occ_; }
+
+  PlannerStats stats() const override {
+    PlannerStats st;
+    st.nodes = live_nodes_;
+    st.lists = live_lists();
+    st.edges = edge_count_;
+    st.reach = reach_valid_;
+    st.landmarks = lm_k_;
+    st.caching = !stop_caching_;
+    return st;
+  }
 
   double warm_up(unsigned threads) override {
     const auto t0 = std::chrono::steady_clock::now();
@@ -83,6 +96,13 @@ class FastPlanner final : public PlannerImpl {
     edge_count_ += edges;
     compute_reach(threads);
     lists_at_reach_ = live_lists();
+    // Landmarks where ways between nearby corners run 7 % or more longer
+    // than the straight line (rooms, mazes, caves, cities, random maps cut
+    // into pockets), not on open random ground, where the A*'s straight line
+    // is close already and the landmarks' Dijkstras would cost the most (a
+    // random 20 % map: 4.6 % without the squeeze, 2.3 % with it; 10 %: 2 %).
+    if (landmarks_ > 0 && local_detour() >= kLandmarkDetour) compute_landmarks(landmarks_);
+    else lm_k_ = 0;
     warmed_ = true;
     return detail::elapsed_us(t0);
   }
@@ -96,6 +116,7 @@ class FastPlanner final : public PlannerImpl {
     // A reach depends on edges anywhere down its tree: void until the next
     // warm_up, or until a cold planner's lists have doubled again.
     reach_valid_ = false;
+    lm_k_ = 0;  // distances from before the change bound nothing
     // Lattice points around the changed cells may change class: they start
     // afresh. (Their own scans looked at the change and go below.)
     for (int Y = Y0; Y <= Y1; ++Y)
@@ -135,6 +156,8 @@ class FastPlanner final : public PlannerImpl {
       return;
     }
     if (cold_reach_due()) compute_cold_reach();
+    lm_on_ = false;
+    bool lm_due = lm_k_ > 0;
     heap_().clear();
     q.cones.clear();
     q.free_cones.clear();
@@ -151,9 +174,27 @@ class FastPlanner final : public PlannerImpl {
       }
       NodeSearch& su = search_(id);
       if (closed(su)) continue;
+      // Landmark bounds are looked up as a corner comes off the queue, not
+      // as it is queued: a corner queued on the key of the straight line
+      // goes back in on the stronger bound if that is higher. On a random
+      // map a search queues some 18 corners for each it expands, and each
+      // look-up is a cache miss.
+      if (lm_on_ && id != D_) {
+        const double fl = su.g + landmark_h(id);
+        if (fl > f) {
+          if (fl < bound_) heap_().push(fl, id);
+          continue;
+        }
+      }
       su.stamp = 2 * query_ + 1;
       if (id == D_) { reached = true; break; }
       ++out.expanded;
+      // A long search turns to the landmarks (a short one would pay the
+      // scan from D for little).
+      if (lm_due && out.expanded >= kLandmarksAfter) {
+        lm_due = false;
+        lm_on_ = landmark_bounds();
+      }
       expand_root(id);
     }
     out.edges = relaxed_;
@@ -266,7 +307,7 @@ class FastPlanner final : public PlannerImpl {
     Pt from{1, 0}, to{1, 0};
     const bool all = u == S_;
     if (!all) taut_wedge(u, pos_or_s(search_(u).parent), pu, from, to);
-    if (!all && looked_[u]) {
+    if (!all && looked_[u] && (list_of_[u] != kNoList || !stop_caching_)) {
       if (list_of_[u] == kNoList) build_edges(u);
       // Dead ends are marked once every neighbour has a list, warmed up or
       // not; the marks are kept current after changes. (In cold planners too,
@@ -682,6 +723,15 @@ class FastPlanner final : public PlannerImpl {
     if (bounded_ * 20 < edge_count_) {
       reach_valid_ = false;
       cold_reach_off_ = true;
+      // And where the lists are long as well (open ground: a corner sees
+      // far), a corner is no longer cached at its second expansion: its
+      // later expansions send cones into their narrow wedges, which the A*
+      // bound cuts short, where a list would scan all the corner sees. Lists
+      // held stay. Edges per list at this point: 40 on a random 10 % map, 80
+      // at 5 %, 18.6 on random512-20-0, where caching still pays. Cold
+      // medians under load, 200 random pairs: 10 % 3.28 -> 0.73 ms, 5 %
+      // 1.46 -> 0.29 ms.
+      stop_caching_ = edge_count_ >= kOpenListEdges * live_lists();
     }
   }
 
@@ -979,6 +1029,235 @@ class FastPlanner final : public PlannerImpl {
     return any;
   }
 
+  // How much longer than the straight line the ways between nearby corners
+  // are: the mean of d / |uv| - 1 over the first 2 048 corners a Dijkstra
+  // over the lists settles from each of four corners spread over the map
+  // (those at least 4 cells away count). Cheap (a few milliseconds), and it
+  // tells open ground, where a corner's way on is nearly straight, from
+  // rooms, mazes and caves, where detours are long.
+  double local_detour() const {
+    const std::size_t L = lists_.size();
+    if (L == 0) return 0.0;
+    constexpr double inf = std::numeric_limits<double>::infinity();
+    thread_local std::vector<double> d;
+    thread_local std::vector<std::uint32_t> touched;
+    d.assign(L, inf);
+    double sum = 0;
+    std::size_t n = 0;
+    for (int k = 1; k <= 4; ++k) {
+      std::uint32_t src = static_cast<std::uint32_t>(L * k / 5);
+      while (src < L && lists_[src].owner == kNoList) ++src;
+      if (src >= L) continue;
+      const Pt ps = pos(lists_[src].owner);
+      using QI = std::pair<double, std::uint32_t>;
+      std::priority_queue<QI, std::vector<QI>, std::greater<QI>> pq;
+      touched.clear();
+      d[src] = 0;
+      touched.push_back(src);
+      pq.push({0, src});
+      std::size_t settled = 0;
+      while (!pq.empty() && settled < 2048) {
+        const auto [du, u] = pq.top();
+        pq.pop();
+        if (du > d[u]) continue;
+        ++settled;
+        const Pt pu = pos(lists_[u].owner);
+        const double e = detail::dist(ps, pu);
+        if (e >= 4) { sum += du / e - 1; ++n; }
+        for (const Edge& edge : lists_[u].edges) {
+          const std::uint32_t v = edge.to & ~kDeadEnd, t = list_of_[v];
+          if (t == kNoList) continue;
+          const double dv = du + detail::dist(pu, pos(v));
+          if (dv < d[t]) {
+            if (d[t] == inf) touched.push_back(t);
+            d[t] = dv;
+            pq.push({dv, t});
+          }
+        }
+      }
+      for (std::uint32_t t : touched) d[t] = inf;
+    }
+    return n ? sum / static_cast<double>(n) : 0.0;
+  }
+
+  // ALT (Goldberg & Harrison 2005) on the tangent graph of a warmed-up
+  // planner: per landmark L, dL(v) over the union of the lists' edges.
+  // With C the corners D is seen from, lo = min_c dL(c) + |cD| and hi =
+  // max_c dL(c), both lo - dL(v) and dL(v) - hi are lower bounds on the
+  // search's way on from v, and consistent along every list edge.
+  void compute_landmarks(int k) {
+    lm_k_ = 0;
+    if (k <= 0) return;
+    k = std::min(k, kMaxLandmarks);
+    const std::size_t L = lists_.size();
+    constexpr double inf = std::numeric_limits<double>::infinity();
+    // The union graph: an edge in either list, once. Lists are nearly always
+    // symmetric (u sees v tangent at both ends, and so v sees u), so an edge
+    // is taken from the list of its lower slot, and from the higher one only
+    // when the lower's lacks it: half the Dijkstras' work of taking both.
+    std::vector<std::uint8_t> take;
+    take.reserve(edge_count_);
+    std::vector<std::uint32_t> deg(L + 1, 0);
+    for (std::size_t s = 0; s < L; ++s) {
+      if (lists_[s].owner == kNoList) continue;
+      for (const Edge& e : lists_[s].edges) {
+        const std::uint32_t v = e.to & ~kDeadEnd, t = list_of_[v];
+        const bool once = s < t || edge_index(v, lists_[s].owner) == kNoList;
+        take.push_back(once);
+        if (!once) continue;
+        ++deg[s + 1];
+        ++deg[t + 1];
+      }
+    }
+    for (std::size_t s = 0; s < L; ++s) deg[s + 1] += deg[s];
+    std::vector<std::uint32_t> adj(deg[L]), fill(deg.begin(), deg.end() - 1);
+    std::vector<double> len(deg[L]);
+    std::size_t k_edge = 0;
+    for (std::size_t s = 0; s < L; ++s) {
+      if (lists_[s].owner == kNoList) continue;
+      const Pt ps = pos(lists_[s].owner);
+      for (const Edge& e : lists_[s].edges) {
+        if (!take[k_edge++]) continue;
+        const std::uint32_t t = list_of_[e.to & ~kDeadEnd];
+        const double w = detail::dist(ps, pos(e.to & ~kDeadEnd));
+        len[fill[s]] = w;
+        adj[fill[s]++] = t;
+        len[fill[t]] = w;
+        adj[fill[t]++] = static_cast<std::uint32_t>(s);
+      }
+    }
+    // A radix heap (the keys only grow) and the lengths computed once: 2x
+    // faster than a binary heap computing them per edge.
+    detail::RadixHeap pq;
+    auto dijkstra = [&](std::uint32_t src, std::vector<double>& d) {
+      d.assign(L, inf);
+      pq.clear();
+      d[src] = 0;
+      pq.push(0, src);
+      while (!pq.empty()) {
+        const auto [du, u] = pq.pop();
+        if (du > d[u]) continue;
+        for (std::uint32_t i = deg[u]; i < deg[u + 1]; ++i) {
+          const std::uint32_t v = adj[i];
+          const double dv = du + len[i];
+          if (dv < d[v]) { d[v] = dv; pq.push(dv, v); }
+        }
+      }
+    };
+    lm_.assign(L * static_cast<std::size_t>(k), 1e30);
+    std::vector<double> d, nearest(L, inf);
+    // Landmarks in the largest component of the graph: a map cut into
+    // pockets (a random 30 % map without the squeeze) would otherwise place
+    // them all in whichever pocket holds the first corner, where they bound
+    // nothing anywhere else.
+    std::uint32_t first = static_cast<std::uint32_t>(L);
+    std::vector<std::uint32_t> comp(L, kNoList);
+    {
+      std::vector<std::uint32_t> stack;
+      std::size_t best = 0;
+      for (std::uint32_t r = 0; r < L; ++r) {
+        if (lists_[r].owner == kNoList || comp[r] != kNoList) continue;
+        std::size_t size = 0;
+        comp[r] = r;
+        stack.assign(1, r);
+        while (!stack.empty()) {
+          const std::uint32_t u = stack.back();
+          stack.pop_back();
+          ++size;
+          for (std::uint32_t i = deg[u]; i < deg[u + 1]; ++i)
+            if (comp[adj[i]] == kNoList) { comp[adj[i]] = r; stack.push_back(adj[i]); }
+        }
+        if (size > best) { best = size; first = r; }
+      }
+    }
+    if (first == L) return;
+    // The first landmark: the corner of that component farthest from its
+    // first one in a straight line (a Dijkstra's worth cheaper than
+    // farthest by way, and as far out for the first pick).
+    d.assign(L, inf);
+    {
+      const Pt p0 = pos(lists_[first].owner);
+      for (std::uint32_t s = 0; s < L; ++s)
+        if (comp[s] == first) d[s] = detail::dist(p0, pos(lists_[s].owner));
+    }
+    auto farthest = [&](const std::vector<double>& by) {
+      std::uint32_t best = first;
+      double bd = -1;
+      for (std::uint32_t s = 0; s < L; ++s)
+        if (lists_[s].owner != kNoList && by[s] < inf && by[s] > bd) { bd = by[s]; best = s; }
+      return best;
+    };
+    std::uint32_t next = farthest(d);
+    for (int j = 0; j < k; ++j) {
+      dijkstra(next, d);
+      for (std::uint32_t s = 0; s < L; ++s) {
+        if (d[s] < inf) lm_[s * static_cast<std::size_t>(k) + j] = d[s];
+        nearest[s] = std::min(nearest[s], d[s]);
+      }
+      next = farthest(nearest);
+    }
+    lm_k_ = k;
+  }
+  // This query's lo and hi per landmark, from the corners D is seen from
+  // (a scan from D: every corner a path to D can last bend at).
+  bool landmark_bounds() {
+    for (int j = 0; j < lm_k_; ++j) { lm_lo_[j] = std::numeric_limits<double>::infinity(); lm_hi_[j] = -1; }
+    bool any = false;
+    auto take = [&](int X, int Y) {
+      const auto v = static_cast<std::uint32_t>(lattice(X, Y));
+      if (!is_node(v) || list_of_[v] == kNoList) return;
+      const double* a = &lm_[list_of_[v] * static_cast<std::size_t>(lm_k_)];
+      const double r = detail::dist({double(X), double(Y)}, d_);
+      for (int j = 0; j < lm_k_; ++j) {
+        lm_lo_[j] = std::min(lm_lo_[j], a[j] + r);
+        lm_hi_[j] = std::max(lm_hi_[j], a[j]);
+      }
+      any = true;
+    };
+    const int H = occ_.height();
+    thread_local std::vector<detail::Cone> cones, next;
+    for (int dir : {+1, -1}) {
+      cones.assign(1, detail::Cone{});
+      for (int j = detail::first_strip(d_, dir); !cones.empty() && j >= 0 && j < H; j += dir) {
+        next.clear();
+        for (const detail::Cone& c : cones) detail::cross_strip(occ_, d_, dir, j, c, take, next);
+        std::swap(cones, next);
+      }
+      if (d_.y == std::floor(d_.y)) detail::walk_line(occ_, d_, dir, take);
+    }
+    if (d_.x == std::floor(d_.x) && d_.y == std::floor(d_.y)) {
+      const auto v = static_cast<std::uint32_t>(lattice(static_cast<int>(d_.x), static_cast<int>(d_.y)));
+      if (v < looked_.size()) take(static_cast<int>(d_.x), static_cast<int>(d_.y));
+    }
+    for (int j = 0; j < lm_k_; ++j) {  // float sums in another order: a little slack
+      lm_lo_[j] -= 1e-7 * (1 + lm_lo_[j]);
+      lm_hi_[j] += 1e-7 * (1 + lm_hi_[j]);
+    }
+    return any;
+  }
+  double landmark_h(std::uint32_t v) const {
+    const double* a = &lm_[list_of_[v] * static_cast<std::size_t>(lm_k_)];
+    double h = 0;
+    for (int j = 0; j < lm_k_; ++j) h = std::max(h, std::max(lm_lo_[j] - a[j], a[j] - lm_hi_[j]));
+    return h;
+  }
+  static constexpr int kMaxLandmarks = 16;
+  // Measured, warm medians with and without landmarks (2026-12-24): 16room_000
+  // 15.8 % (89 -> 64 us), CatwalkAlley 86 % (91 -> 77 us), maze_000 400 %,
+  // a random 30 % map without the squeeze 13 % (1.61 -> 1.10 ms), rooms of 16
+  // cells with no clutter 7.5 % (-13 %); random512-20-0 4.6 % (-10 %, for 750
+  // ms more warm-up), the 10 % map 2 % (+16 %).
+  static constexpr double kLandmarkDetour = 0.07;
+  // A search turns to the landmarks after this many expansions: a shorter
+  // one would pay the scan from D for little (den520d's median query
+  // expands 35 corners; with the scan on every query it took 16 -> 23 us).
+  static constexpr std::size_t kLandmarksAfter = 64;
+  int landmarks_ = 0;  // at most this many, after warm_up (PlannerDef::landmarks)
+  std::vector<double> lm_;
+  int lm_k_ = 0;
+  bool lm_on_ = false;
+  std::array<double, kMaxLandmarks> lm_lo_{}, lm_hi_{};
+
   detail::Occupancy occ_;
   std::size_t live_nodes_ = 0;
   std::uint64_t row_magic_ = 1;  // see row_of
@@ -1040,7 +1319,9 @@ class FastPlanner final : public PlannerImpl {
   bool reach_valid_ = false;  // every list's reach is up to date
   std::size_t lists_at_reach_ = 0;  // lists held when the reach was last computed
   std::size_t bounded_ = 0;         // edges the last compute_reach bounded
-  bool cold_reach_off_ = false;     // the reach bounded too few edges here: a cold planner stops computing it
+  bool cold_reach_off_ = false;
+  bool stop_caching_ = false;      // open ground: corners expanded again use cones, not a new list
+  static constexpr std::size_t kOpenListEdges = 30;     // the reach bounded too few edges here: a cold planner stops computing it
   bool warmed_ = false;       // warm_up() ran (dead ends are then kept marked)
   // Per-query scratch: one per thread, shared by every planner on it, sized
   // to the largest map seen and reused (Detour's way: a fresh planner
@@ -1083,8 +1364,8 @@ class FastPlanner final : public PlannerImpl {
 
 }  // namespace
 
-std::unique_ptr<PlannerImpl> make_fast_planner(const Grid& grid, bool allow_squeeze) {
-  return std::make_unique<FastPlanner>(grid, allow_squeeze);
+std::unique_ptr<PlannerImpl> make_fast_planner(const Grid& grid, bool allow_squeeze, int landmarks) {
+  return std::make_unique<FastPlanner>(grid, allow_squeeze, landmarks);
 }
 
 }  // namespace autodrone::planner

@@ -36,6 +36,12 @@ class PaperPlanner final : public PlannerImpl {
 
   double warm_up(unsigned) override { return 0.0; }  // the graph is complete after construction
   const detail::Occupancy& occupancy() const override { return occ_; }
+  PlannerStats stats() const override {
+    PlannerStats st;
+    st.nodes = verts_.size();
+    st.caching = false;  // nothing is built lazily
+    return st;
+  }
   void changed(const Grid& grid, int, int y0, int, int y1) override {
     // The paper recomputes its graphs from scratch; so does this method.
     occ_.refresh(grid, y0, y1);

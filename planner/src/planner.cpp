@@ -30,7 +30,7 @@ double heading_deg(const Vec2& a, const Vec2& b) {
 namespace {
 
 std::unique_ptr<PlannerImpl> make_impl(const Grid& g, const PlannerDef& def) {
-  return def.method == Method::paper ? make_paper_planner(g, def.allow_squeeze) : make_fast_planner(g, def.allow_squeeze);
+  return def.method == Method::paper ? make_paper_planner(g, def.allow_squeeze) : make_fast_planner(g, def.allow_squeeze, def.landmarks);
 }
 
 std::string fmt_point(const Vec2& p) {
@@ -64,6 +64,7 @@ Planner::Planner(Grid&& grid, PlannerDef def) : def_(def) {
 void Planner::build(Grid&& grid) {
   if (!(def_.clearance_m >= 0) || !std::isfinite(def_.clearance_m))
     throw MapError("clearance must be a finite number of metres >= 0");
+  if (def_.landmarks < 0 || def_.landmarks > 16) throw MapError("landmarks must be 0 to 16, not " + std::to_string(def_.landmarks));
   state_ = std::make_unique<State>();
   state_->original = std::move(grid);
   if (def_.clearance_m > 0) state_->inflated = state_->original.inflated(def_.clearance_m);
@@ -75,6 +76,8 @@ Planner::Planner(Planner&&) noexcept = default;
 Planner& Planner::operator=(Planner&&) noexcept = default;
 
 double Planner::warm_up(unsigned threads) { return state_->engine->warm_up(threads); }
+
+PlannerStats Planner::stats() const { return state_->engine->stats(); }
 
 const Grid& Planner::grid() const { return state_->original; }
 const Grid& Planner::search_grid() const { return state_->search(); }

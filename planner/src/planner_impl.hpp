@@ -26,9 +26,10 @@ class PlannerImpl {
   /// Builds everything built lazily; returns microseconds.
   virtual double warm_up(unsigned threads) = 0;
   virtual const detail::Occupancy& occupancy() const = 0;
+  virtual PlannerStats stats() const = 0;
 };
 
-std::unique_ptr<PlannerImpl> make_fast_planner(const Grid& grid, bool allow_squeeze);
+std::unique_ptr<PlannerImpl> make_fast_planner(const Grid& grid, bool allow_squeeze, int landmarks);
 std::unique_ptr<PlannerImpl> make_paper_planner(const Grid& grid, bool allow_squeeze);
 
 namespace detail {
@@ -171,7 +172,6 @@ class RadixHeap {
     if (zero.empty()) used_ &= ~std::uint64_t{1};
     return it;
   }
-
  private:
   static std::uint64_t bits(double k) { return std::bit_cast<std::uint64_t>(k); }
   std::size_t bucket_of(std::uint64_t b) const {

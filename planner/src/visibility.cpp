@@ -9,7 +9,8 @@ Occupancy::Occupancy(const Grid& grid, bool allow_squeeze)
     : w_(grid.width()), h_(grid.height()), stride_(static_cast<std::size_t>(grid.width()) + 2), squeeze_(allow_squeeze) {
   cells_.assign(stride_ * (static_cast<std::size_t>(h_) + 2), 1);
   row_begin_.assign(static_cast<std::size_t>(h_) + 1, 0);
-  if (static_cast<std::size_t>(w_ + 1) * static_cast<std::size_t>(h_) <= kRunTableMax)
+  // (16-bit counts: a row of fewer than 2^16 cells has fewer runs.)
+  if (static_cast<std::size_t>(w_ + 1) * static_cast<std::size_t>(h_) <= kRunTableMax && w_ < 65536)
     ends_upto_.resize(static_cast<std::size_t>(w_ + 1) * static_cast<std::size_t>(h_));
   if (!squeeze_) {
     pinch_cap_ = static_cast<std::size_t>(w_) + 2;
@@ -69,14 +70,14 @@ std::uint32_t Occupancy::scan_row(int row, Run* runs) {
       ends += static_cast<std::size_t>((c[x] ^ 1) & c[x + 1]);
     }
   } else {
-    std::uint32_t* upto = &ends_upto_[static_cast<std::size_t>(row) * static_cast<std::size_t>(w_ + 1)];
+    std::uint16_t* upto = &ends_upto_[static_cast<std::size_t>(row) * static_cast<std::size_t>(w_ + 1)];
     upto[0] = 0;
     for (int x = 0; x < w_; ++x) {
       runs[begins].begin = x;
       begins += static_cast<std::size_t>(c[x - 1] & (c[x] ^ 1));
       runs[ends].end = x + 1;
       ends += static_cast<std::size_t>((c[x] ^ 1) & c[x + 1]);
-      upto[x + 1] = static_cast<std::uint32_t>(ends);
+      upto[x + 1] = static_cast<std::uint16_t>(ends);
     }
   }
   return static_cast<std::uint32_t>(ends);

@@ -98,12 +98,16 @@ class Occupancy {
   std::vector<Run> runs_;
   std::vector<std::uint32_t> row_begin_;
   std::size_t pinch_cap_ = 0;
-  // Per row and lattice x: how many runs end at or before x. Kept only for
-  // maps whose table fits a core's cache (kRunTableMax entries): there a
-  // look-up beats a binary search, on a larger map its cache miss per row
-  // crossing costs more (warm-up twice as slow on 1000 x 1000).
-  static constexpr std::size_t kRunTableMax = 64 * 1024;
-  std::vector<std::uint32_t> ends_upto_;
+  // Per row and lattice x: how many runs end at or before x, in 16 bits.
+  // Kept for maps of up to kRunTableMax entries (512 x 512: 512 KB), where a
+  // look-up beats a binary search per row crossing: warm-ups on the 10 %
+  // 512 x 512 map 1.97 -> 1.62 s (2026-12-24, side by side). In 32 bits and
+  // on 1000 x 1000 the table's cache misses had doubled the warm-up; in 16
+  // bits a 1024 x 1024 random 20 % map still gained (4.7 -> 4.0 s), but a
+  // table of 2 MB in each of the simulation's planners on such a map is
+  // more memory than its queries are worth.
+  static constexpr std::size_t kRunTableMax = 300 * 1024;
+  std::vector<std::uint16_t> ends_upto_;
   std::vector<int> pinches_;
   std::vector<std::uint32_t> pinch_count_;
 };

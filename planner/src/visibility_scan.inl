@@ -113,14 +113,21 @@ void cross_strip(const Occupancy& occ, Pt r, int dir, int j, const Cone& c, Corn
   // Without the squeeze a pinch point is an obstacle: cut its ray out.
   const auto pinches = occ.pinches_on_line(Yhi);
   if (pinches.empty()) return;
+  // The children lie left to right, one in each run the cone passed: one
+  // search finds the first pinch under them, and most crossings end here,
+  // with no pinch under any child (a third of a scan's time on a random
+  // 10 % map went to copying the children and searching once for each).
+  auto far_x = [&](Slope s) { return r.x + s.n / s.d * h1; };
+  auto p = std::lower_bound(pinches.begin(), pinches.end(), far_x(out[first].lo) - 1e-7, [](int px, double x) { return px < x; });
+  if (p == pinches.end() || *p > far_x(out.back().hi) + 1e-7) return;
   thread_local std::vector<Cone> cut;
   cut.assign(out.begin() + static_cast<std::ptrdiff_t>(first), out.end());
   out.resize(first);
   for (Cone k : cut) {
-    const double xa = r.x + k.lo.n / k.lo.d * h1, xb = r.x + k.hi.n / k.hi.d * h1;
-    auto p = std::lower_bound(pinches.begin(), pinches.end(), xa - 1e-7, [](int px, double x) { return px < x; });
-    for (; p != pinches.end() && *p <= xb + 1e-7; ++p) {
-      Slope s{*p - r.x, h1};
+    const double xa = far_x(k.lo), xb = far_x(k.hi);
+    while (p != pinches.end() && *p < xa - 1e-7) ++p;
+    for (auto q = p; q != pinches.end() && *q <= xb + 1e-7; ++q) {
+      Slope s{*q - r.x, h1};
       if (!cone_contains(k, s)) continue;
       Cone left = k;
       left.hi = s;

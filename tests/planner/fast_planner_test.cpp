@@ -94,6 +94,187 @@ TEST(FastPlanner, AWarmedUpPlannerGivesAFreshOnesLengths) {
   EXPECT_GT(compared, 2000);
 }
 
+// Rooms of `side` cells a side, one door in each wall between two and a
+// `clutter` share of their cells blocked: long detours, where the straight
+// line to D says little (16room_000's kind).
+ap::Grid rooms_grid(std::mt19937_64& rng, int rooms, int side, double clutter) {
+  const int n = rooms * side + 1;
+  ap::Grid g(n, n, 1.0);
+  std::uniform_real_distribution<double> unit(0, 1);
+  for (int y = 0; y < n; ++y)
+    for (int x = 0; x < n; ++x)
+      if (x % side == 0 || y % side == 0 || unit(rng) < clutter) g.set(x, y, true);
+  std::uniform_int_distribution<int> door(1, side - 2);
+  for (int a = 0; a < rooms; ++a)
+    for (int b = 0; b + 1 < rooms; ++b) {
+      g.set((b + 1) * side, a * side + door(rng), false);  // between rooms (b, a) and (b + 1, a)
+      g.set(a * side + door(rng), (b + 1) * side, false);  // between rooms (a, b) and (a, b + 1)
+    }
+  return g;
+}
+
+// Queries between random cell centres (rows y0 and above) on two planners
+// warmed up with and without landmarks: their statuses and lengths must
+// agree. Returns the expansions of each over the queries found.
+struct LandmarkComparison {
+  std::size_t expanded_with = 0, expanded_without = 0;
+  int found = 0;
+};
+LandmarkComparison compare_landmarks(const ap::Grid& grid, bool squeeze, std::mt19937_64& rng, int queries, int y0 = 0) {
+  std::uniform_real_distribution<double> unit(0, 1);
+  ap::Planner with(grid, {ap::Method::fast, squeeze, 0.0, 8}), without(grid, {ap::Method::fast, squeeze, 0.0, 0});
+  with.warm_up();
+  without.warm_up();
+  EXPECT_EQ(with.stats().landmarks, 8);
+  EXPECT_EQ(without.stats().landmarks, 0);
+  const int w = grid.width(), h = grid.height() - y0;
+  LandmarkComparison c;
+  for (int q = 0; q < queries; ++q) {
+    const ap::Vec2 a(std::floor(unit(rng) * w) + 0.5, y0 + std::floor(unit(rng) * h) + 0.5), b(std::floor(unit(rng) * w) + 0.5, y0 + std::floor(unit(rng) * h) + 0.5);
+    const ap::PlanResult x = with.plan(a, b), y = without.plan(a, b);
+    EXPECT_EQ(x.status, y.status) << "query " << q;
+    if (!x.found() || !y.found()) continue;
+    EXPECT_NEAR(x.length, y.length, 1e-9) << "query " << q;
+    c.expanded_with += x.expanded;
+    c.expanded_without += y.expanded;
+    ++c.found;
+  }
+  return c;
+}
+
+TEST(FastPlanner, LandmarksKeepEveryLengthAndSpareExpansionsOnRooms) {
+  std::mt19937_64 rng(45);
+  const ap::Grid grid = rooms_grid(rng, 10, 16, 0.08);
+  for (bool squeeze : {true, false}) {
+    const LandmarkComparison c = compare_landmarks(grid, squeeze, rng, 300);
+    EXPECT_GT(c.found, 150);
+    // Measured: about 0.4 of the expansions on such rooms (16room_000: 244 of 532).
+    EXPECT_LT(c.expanded_with * 10, c.expanded_without * 7) << c.expanded_with << " against " << c.expanded_without;
+  }
+}
+
+TEST(FastPlanner, LandmarksAreLeftOutOnOpenRandomGround) {
+  // Short detours (ways between nearby corners a few per cent longer than
+  // the straight line): the search's straight line is close already, and
+  // the landmarks' Dijkstras would cost the most here. None are built, so
+  // the same corners are expanded either way.
+  std::mt19937_64 rng(46);
+  std::uniform_real_distribution<double> unit(0, 1);
+  const ap::Grid grid = reference::random_grid(rng, 150, 150, 0.2);
+  ap::Planner with(grid, {ap::Method::fast, true, 0.0, 8}), without(grid, {ap::Method::fast, true, 0.0, 0});
+  with.warm_up();
+  without.warm_up();
+  EXPECT_EQ(with.stats().landmarks, 0);
+  for (int q = 0; q < 100; ++q) {
+    const ap::Vec2 a(std::floor(unit(rng) * 150) + 0.5, std::floor(unit(rng) * 150) + 0.5), b(std::floor(unit(rng) * 150) + 0.5, std::floor(unit(rng) * 150) + 0.5);
+    const ap::PlanResult x = with.plan(a, b), y = without.plan(a, b);
+    ASSERT_EQ(x.status, y.status);
+    EXPECT_EQ(x.expanded, y.expanded) << "query " << q;
+  }
+}
+
+TEST(FastPlanner, LandmarksLieInTheLargestPieceOfAMapCutIntoPockets) {
+  // A random 35 % map without the squeeze winds (detours of some 30 %) and
+  // falls apart into pieces. Here a wall along row 3 also cuts off a strip
+  // of rows 0-2, which holds the map's first corners. Landmarks there would
+  // bound nothing elsewhere; in the largest piece they spare a good share of
+  // its expansions.
+  std::mt19937_64 rng(51);
+  ap::Grid grid = reference::random_grid(rng, 150, 150, 0.35);
+  for (int x = 0; x < 150; ++x) {
+    for (int y = 0; y < 3; ++y) grid.set(x, y, y == 1 && x % 10 == 5);
+    grid.set(x, 3, true);
+  }
+  const LandmarkComparison c = compare_landmarks(grid, false, rng, 400, 4);
+  EXPECT_GT(c.found, 50);
+  EXPECT_LT(c.expanded_with * 10, c.expanded_without * 8) << c.expanded_with << " against " << c.expanded_without;
+}
+
+TEST(FastPlanner, AChangeVoidsTheLandmarks) {
+  // Landmark distances from before a door closed would overstate what is
+  // left to fly through the other doors' detours... or understate them: a
+  // bound from stale distances is no bound. After the change the planner
+  // must give a fresh planner's lengths.
+  std::mt19937_64 rng(47);
+  std::uniform_real_distribution<double> unit(0, 1);
+  ap::Grid grid = rooms_grid(rng, 5, 25, 0.0);
+  const int n = grid.width();
+  ap::Planner warm(grid);
+  warm.warm_up();
+  // Close every door of the wall x = 50 but the top one.
+  std::vector<ap::CellChange> closed;
+  for (int y = 1; y < 100; ++y)
+    if (!grid.blocked(50, y)) closed.push_back({{50, y}, true});
+  ASSERT_FALSE(closed.empty());
+  ASSERT_EQ(warm.stats().landmarks, 8);
+  warm.update(closed);
+  EXPECT_EQ(warm.stats().landmarks, 0);
+  for (const auto& c : closed) grid.set(c.cell.x, c.cell.y, true);
+  ap::Planner fresh(grid);
+  for (int q = 0; q < 200; ++q) {
+    const ap::Vec2 a(std::floor(unit(rng) * 50) + 0.5, std::floor(unit(rng) * 100) + 0.5), b(50 + std::floor(unit(rng) * (n - 50)) + 0.5, std::floor(unit(rng) * 100) + 0.5);
+    const ap::PlanResult x = warm.plan(a, b), y = fresh.plan(a, b);
+    ASSERT_EQ(x.status, y.status) << "query " << q;
+    if (x.found()) {
+      ASSERT_NEAR(x.length, y.length, 1e-9) << "query " << q;
+    }
+  }
+}
+
+TEST(FastPlanner, AColdPlannerStopsCachingOnOpenGroundOnly) {
+  // On open ground (a random 10 % map: a corner sees some 40 others) a list
+  // costs more than the narrow wedges a corner's later expansions look at:
+  // once the cold reach has turned itself off, corners without a list stay
+  // without. Rooms keep caching, and so does a denser random map (its lists
+  // are short: about 19 edges on random512-20-0).
+  std::uniform_real_distribution<double> unit(0, 1);
+  auto fly = [&](ap::Planner& cold, ap::Planner& warm, std::mt19937_64& rng, int queries) {
+    const int n = cold.grid().width();
+    for (int q = 0; q < queries; ++q) {
+      const ap::Vec2 a(std::floor(unit(rng) * n) + 0.5, std::floor(unit(rng) * n) + 0.5), b(std::floor(unit(rng) * n) + 0.5, std::floor(unit(rng) * n) + 0.5);
+      const ap::PlanResult x = cold.plan(a, b), y = warm.plan(a, b);
+      ASSERT_EQ(x.status, y.status) << "query " << q;
+      if (x.found()) {
+        ASSERT_NEAR(x.length, y.length, 1e-9) << "query " << q;
+      }
+    }
+  };
+  {
+    std::mt19937_64 rng(48);
+    const ap::Grid grid = reference::random_grid(rng, 200, 200, 0.1);
+    ap::Planner cold(grid), warm(grid);
+    warm.warm_up();
+    fly(cold, warm, rng, 300);
+    const ap::PlannerStats st = cold.stats();
+    EXPECT_FALSE(st.caching);
+    EXPECT_FALSE(st.reach);
+    EXPECT_GE(st.edges, 30 * st.lists);
+    // From here on no list is added, and lengths stay exact.
+    fly(cold, warm, rng, 200);
+    EXPECT_EQ(cold.stats().lists, st.lists);
+    EXPECT_LT(st.lists * 4, st.nodes);
+    EXPECT_TRUE(warm.stats().caching);  // a warm planner has every list anyway
+    EXPECT_EQ(warm.stats().lists, warm.stats().nodes);
+  }
+  {
+    std::mt19937_64 rng(49);
+    const ap::Grid grid = reference::random_grid(rng, 200, 200, 0.2);
+    ap::Planner cold(grid), warm(grid);
+    warm.warm_up();
+    fly(cold, warm, rng, 500);
+    EXPECT_TRUE(cold.stats().caching) << cold.stats().edges << " edges in " << cold.stats().lists << " lists";
+  }
+  {
+    std::mt19937_64 rng(50);
+    const ap::Grid grid = rooms_grid(rng, 10, 16, 0.08);
+    ap::Planner cold(grid), warm(grid);
+    warm.warm_up();
+    fly(cold, warm, rng, 500);
+    EXPECT_TRUE(cold.stats().caching);
+    EXPECT_LT(cold.stats().edges, 30 * cold.stats().lists);
+  }
+}
+
 TEST(FastPlanner, SearchStaysNearTheOptimalPath) {
   // Thousands of obstacle corners on the left; the query runs along the right.
   ap::Grid grid(200, 200, 1.0);

@@ -98,3 +98,29 @@ TEST(Visibility, ConesReportEveryCornerAPathCanBendAtAndOnlyVisibleOnes) {
   }
   EXPECT_GT(bends, 5000);
 }
+
+TEST(Visibility, FirstRunEndingFromMatchesItsDefinition) {
+  // Maps of up to 512 x 512 answer from a table of run counts, larger ones
+  // by a binary search: both must give the first run whose end is >= x, also
+  // after cells change (the table is rebuilt per row).
+  std::mt19937_64 rng(9);
+  std::uniform_real_distribution<double> unit(0, 1);
+  for (auto [w, h] : {std::pair{300, 300}, std::pair{700, 500}}) {
+    ap::Grid g = reference::random_grid(rng, w, h, 0.3);
+    dt::Occupancy occ(g, true);
+    auto check = [&](const char* when) {
+      for (int q = 0; q < 20000; ++q) {
+        const int row = static_cast<int>(unit(rng) * h);
+        const double x = unit(rng) < 0.5 ? std::floor(unit(rng) * (w + 3)) - 1 : unit(rng) * (w + 2) - 1;
+        const auto runs = occ.runs(row);
+        std::size_t want = 0;
+        while (want < runs.size() && runs[want].end < x) ++want;
+        ASSERT_EQ(occ.first_run_ending_from(row, x), want) << w << " x " << h << " " << when << ", row " << row << ", x " << x;
+      }
+    };
+    check("as built");
+    for (int k = 0; k < 2000; ++k) g.set(static_cast<int>(unit(rng) * w), static_cast<int>(unit(rng) * 40), unit(rng) < 0.5);
+    occ.refresh(g, 0, 39);
+    check("after a change");
+  }
+}

@@ -48,6 +48,12 @@ struct PlannerDef {
   Method method = Method::fast;
   bool allow_squeeze = true;  ///< may pass where blocked cells touch only at a corner
   double clearance_m = 0.0;   ///< keep at least this far (metres, >= 0) from every obstacle
+  /// Fast method, after warm_up(): landmarks (0 to 16) whose distances
+  /// tighten the search's bound on long queries, on maps with long detours
+  /// (chosen where the reach bounds at least 1 edge in 4; never on random
+  /// maps). Each costs a Dijkstra over the edges at warm-up and 8 bytes a
+  /// corner. Lengths are the same with any number; 0 turns them off.
+  int landmarks = 8;
 };
 
 /// Result of one query. Lengths in metres, headings in degrees counter-clockwise
@@ -74,13 +80,26 @@ struct CellChange {
   double height_m = 1e9;
 };
 
+/// What a planner's engine holds at a moment: the map data its queries and
+/// warm_up() have built so far (fast method; the paper method builds its
+/// whole graph at construction and reports only `nodes`).
+struct PlannerStats {
+  std::size_t nodes = 0;    ///< search nodes of the map (convex corners, and diagonal touches with the squeeze)
+  std::size_t lists = 0;    ///< nodes whose tangent edges are cached
+  std::size_t edges = 0;    ///< cached directed edges, over all lists
+  bool reach = false;       ///< reach boxes bound the edges that end in dead ends (docs/planner.md, "Reach")
+  int landmarks = 0;        ///< landmarks in use (0 until warm_up(), and after any change)
+  bool caching = true;      ///< false once a cold planner found open ground: corners without a list stay without
+};
+
 /// A planner for one map. Not thread-safe: use one per thread (they are cheap to
 /// construct from the same Grid).
 class Planner {
  public:
   /// Builds the planner's map data for `grid` (copied; inflated by the clearance).
-  /// Throws MapError if def.clearance_m is negative or not finite, or if the
-  /// fast method is asked for a map of 2^31 cell corners or more.
+  /// Throws MapError if def.clearance_m is negative or not finite, if
+  /// def.landmarks is not 0 to 16, or if the fast method is asked for a map
+  /// of 2^31 cell corners or more.
   Planner(const Grid& grid, PlannerDef def = {});
   /// The same, taking the grid over instead of copying it (a 1024 x 1024 map
   /// is 4 MB: its copy, and the first touch of the copy's pages, were part of
@@ -105,6 +124,10 @@ class Planner {
   /// least 1; the calling thread is one of them); the result is the same for
   /// any number.
   double warm_up(unsigned threads = 1);
+
+  /// What the planner holds now: nodes, cached lists and edges, and which of
+  /// the fast method's aids are on. Cheap (a few counters).
+  PlannerStats stats() const;
 
   /// The grid as given (before clearance inflation).
   const Grid& grid() const;

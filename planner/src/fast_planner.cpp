@@ -1241,7 +1241,7 @@ class FastPlanner final : public PlannerImpl {
     for (int j = 0; j < lm_k_; ++j) h = std::max(h, std::max(lm_lo_[j] - a[j], a[j] - lm_hi_[j]));
     return h;
   }
-  static constexpr int kMaxLandmarks = 16;
+  static constexpr int kMaxLandmarks = PlannerDef::kMaxLandmarks;
   // Measured, warm medians with and without landmarks (2026-12-24): 16room_000
   // 15.8 % (89 -> 64 us), CatwalkAlley 86 % (91 -> 77 us), maze_000 400 %,
   // a random 30 % map without the squeeze 13 % (1.61 -> 1.10 ms), rooms of 16

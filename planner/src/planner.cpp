@@ -64,7 +64,8 @@ Planner::Planner(Grid&& grid, PlannerDef def) : def_(def) {
 void Planner::build(Grid&& grid) {
   if (!(def_.clearance_m >= 0) || !std::isfinite(def_.clearance_m))
     throw MapError("clearance must be a finite number of metres >= 0");
-  if (def_.landmarks < 0 || def_.landmarks > 16) throw MapError("landmarks must be 0 to 16, not " + std::to_string(def_.landmarks));
+  if (def_.landmarks < 0 || def_.landmarks > PlannerDef::kMaxLandmarks)
+    throw MapError("landmarks must be 0 to " + std::to_string(PlannerDef::kMaxLandmarks) + ", not " + std::to_string(def_.landmarks));
   state_ = std::make_unique<State>();
   state_->original = std::move(grid);
   if (def_.clearance_m > 0) state_->inflated = state_->original.inflated(def_.clearance_m);

@@ -213,6 +213,16 @@ TEST(PlannerErrors, EndpointsOutsideOrInsideObstaclesHaveReasons) {
   EXPECT_EQ(r.status, ap::Status::invalid_endpoint);
   EXPECT_NE(r.reason.find("clearance"), std::string::npos) << r.reason;
   EXPECT_THROW(ap::Planner(grid, {ap::Method::fast, true, -1.0}), ap::MapError);
+  // Landmarks: 0 to PlannerDef::kMaxLandmarks, else a MapError that names them.
+  for (int k : {-1, ap::PlannerDef::kMaxLandmarks + 1}) {
+    try {
+      ap::Planner bad(grid, {ap::Method::fast, true, 0.0, k});
+      ADD_FAILURE() << k << " landmarks accepted";
+    } catch (const ap::MapError& e) {
+      EXPECT_NE(std::string(e.what()).find("landmarks"), std::string::npos) << e.what();
+    }
+  }
+  for (int k : {0, ap::PlannerDef::kMaxLandmarks}) EXPECT_NO_THROW(ap::Planner(grid, {ap::Method::fast, true, 0.0, k}));
 }
 
 TEST(PlannerResult, HeadingsAndDegenerateQuery) {

@@ -48,12 +48,14 @@ struct PlannerDef {
   Method method = Method::fast;
   bool allow_squeeze = true;  ///< may pass where blocked cells touch only at a corner
   double clearance_m = 0.0;   ///< keep at least this far (metres, >= 0) from every obstacle
-  /// Fast method, after warm_up(): landmarks (0 to 16) whose distances
-  /// tighten the search's bound on long queries, on maps with long detours
-  /// (chosen where the reach bounds at least 1 edge in 4; never on random
-  /// maps). Each costs a Dijkstra over the edges at warm-up and 8 bytes a
+  /// Fast method, after warm_up(): landmarks (0 to kMaxLandmarks) whose
+  /// distances tighten the search's bound on long queries. Built only where
+  /// ways between nearby corners run 7 % or more past the straight line
+  /// (rooms, mazes, caves, random maps cut into pockets), not on open random
+  /// ground. Each costs a Dijkstra over the edges at warm-up and 8 bytes a
   /// corner. Lengths are the same with any number; 0 turns them off.
   int landmarks = 8;
+  static constexpr int kMaxLandmarks = 16;
 };
 
 /// Result of one query. Lengths in metres, headings in degrees counter-clockwise

@@ -82,10 +82,16 @@ class FastPlanner final : public PlannerImpl {
       }
     }
     std::atomic<std::size_t> edges{0};
+    // A tangent edge is tangent at both ends, so v's scan finds u where u's
+    // finds v: each corner scans the upper half-plane (and its own line to
+    // +x) only, and every edge found is also added to the far end's list.
+    // Only when every list is new (a planner warmed up before any query).
+    const bool half = todo.size() == live_nodes_;
     try {
       for_chunks(todo.size(), threads, [&](std::size_t i0, std::size_t i1) {
-        for (std::size_t i = i0; i < i1; ++i) edges += scan_edges(todo[i], list_of_[todo[i]]);
+        for (std::size_t i = i0; i < i1; ++i) edges += scan_edges(todo[i], list_of_[todo[i]], half ? Scan::upper : Scan::whole);
       });
+      if (half) edges += mirror_upper_edges(todo, threads);
     } catch (...) {  // std::bad_alloc
       // Lists half made would hide edges from searches: none of them stay,
       // and the planner goes on as a cold one.
@@ -94,16 +100,36 @@ class FastPlanner final : public PlannerImpl {
       throw;
     }
     edge_count_ += edges;
-    compute_reach(threads);
+    // The reach and the dead-end marks where ways between nearby corners
+    // detour. On open random ground the reach bounds 1-3 % of the edges
+    // (nearly all lie on through routes) and few edges end in a dead end:
+    // they cost a quarter of the warm-up there (the walk 13 %, the marks'
+    // pass 16 % on the 10 % map), for queries no faster without them (side
+    // by side, 2026-12-24). The sight boxes that spare tests of the segment
+    // to D come with every list anyway.
+    const double detour = local_detour();
+    dead_ends_off_ = detour < kOpenGroundDetour;
+    if (dead_ends_off_) {
+      reach_valid_ = false;
+      for (EdgeList& l : lists_) l.reach.clear();  // a cold planner's, if any
+    } else {
+      // The reach starts from what each corner sees in every quadrant: the
+      // lower half's sights are scanned after all (edges are not collected
+      // again). On open ground they stay unknown (anywhere).
+      if (half)
+        for_chunks(todo.size(), threads, [&](std::size_t i0, std::size_t i1) {
+          for (std::size_t i = i0; i < i1; ++i) scan_edges(todo[i], list_of_[todo[i]], Scan::lower_sights);
+        });
+      compute_reach(threads);
+    }
     lists_at_reach_ = live_lists();
     // Landmarks where ways between nearby corners run 7 % or more longer
     // than the straight line (rooms, mazes, caves, cities, random maps cut
     // into pockets), not on open random ground, where the A*'s straight line
     // is close already and the landmarks' Dijkstras would cost the most (a
     // random 20 % map: 4.6 % without the squeeze, 2.3 % with it; 10 %: 2 %).
-    if (landmarks_ > 0 && local_detour() >= kLandmarkDetour) compute_landmarks(landmarks_);
+    if (landmarks_ > 0 && !dead_ends_off_) compute_landmarks(landmarks_);
     else lm_k_ = 0;
-    warmed_ = true;
     return detail::elapsed_us(t0);
   }
 
@@ -275,8 +301,8 @@ class FastPlanner final : public PlannerImpl {
     for (const Edge& e : l.edges)
       flagged_[e.to & ~kDeadEnd] = 0;
     edge_count_ -= l.edges.size();
-    l.edges = {};
-    l.reach = {};
+    l.edges.clear();
+    l.reach.clear();
     l.owner = kNoList;
     boxes_[list_of_[id]] = Box{};  // overlaps nothing
     free_lists_.push_back(list_of_[id]);
@@ -312,14 +338,17 @@ class FastPlanner final : public PlannerImpl {
       // Dead ends are marked once every neighbour has a list, warmed up or
       // not; the marks are kept current after changes. (In cold planners too,
       // since 2026-12-18: cold queries on CatwalkAlley -25 %, 16room_000
-      // -12 %, maze_000 -10 %, random512-20-0 +20 %.)
-      if (!flagged_[u]) flag_dead_ends(u);
-      const bool marked = flagged_[u] != 0;  // the kDeadEnd bits are current
+      // -12 %, maze_000 -10 %, random512-20-0 +20 %.) Not where a warm-up
+      // found open ground.
+      if (!flagged_[u] && !dead_ends_off_) flag_dead_ends(u);
+      const bool marked = flagged_[u] != 0 && !dead_ends_off_;  // the kDeadEnd bits are current
       const Pt pp = pos_or_s(search_(u).parent);
       const double gu = search_(u).g;
       const EdgeList& lu = lists_[list_of_[u]];
       const bool reach = reach_valid_ && !lu.reach.empty();
-      if (!closed(search_(D_)) && taut(u, pp, pu, d_) && (!reach || sees_in_wedge(lu, from, to)) && segment_free(occ_, pu, d_))
+      // D in sight within the wedge, by the list's sight boxes (every list
+      // has them, with a reach or without), before the segment's own test.
+      if (!closed(search_(D_)) && taut(u, pp, pu, d_) && sees_in_wedge(lu, from, to) && segment_free(occ_, pu, d_))
         relax(D_, gu + detail::dist(pu, d_), u, d_);
       for_each_edge_in_wedge(u, from, to, [&](std::uint32_t v, bool on_edge, bool dead_end, std::size_t i) {
         // Every taut way on from this edge ends in a dead end within its
@@ -389,6 +418,43 @@ class FastPlanner final : public PlannerImpl {
     else d = dx < 0 ? 2 - dy / (-dx - dy) : 3 + dx / (dx - dy);
     return static_cast<float>(d);
   }
+  // Adds to every list in `todo` the reverse of each edge the upper scans
+  // put into the others' lists (after scan_edges(Scan::upper) on each), and
+  // returns how many were added. The reversed edges of a list have keys of
+  // the lower half (>= 2), after its own: only they are sorted.
+  std::size_t mirror_upper_edges(const std::vector<std::uint32_t>& todo, unsigned threads) {
+    const std::size_t L = lists_.size();
+    std::vector<std::uint32_t> own(L, 0), extra(L, 0);
+    std::size_t added = 0;
+    for (std::uint32_t id : todo) {
+      const std::uint32_t slot = list_of_[id];
+      own[slot] = static_cast<std::uint32_t>(lists_[slot].edges.size());
+      for (const Edge& e : lists_[slot].edges) ++extra[list_of_[e.to]];
+      added += own[slot];
+    }
+    for (std::uint32_t id : todo) {
+      const std::uint32_t slot = list_of_[id];
+      lists_[slot].edges.resize(own[slot] + extra[slot]);
+      extra[slot] = own[slot];  // from here: where the next reversed edge goes
+    }
+    for (std::uint32_t id : todo) {
+      const std::uint32_t slot = list_of_[id];
+      const Pt pu = pos(id);
+      for (std::uint32_t j = 0; j < own[slot]; ++j) {
+        const std::uint32_t v = lists_[slot].edges[j].to, sv = list_of_[v];
+        const Pt pv = pos(v);
+        lists_[sv].edges[extra[sv]++] = {diamond(pu.x - pv.x, pu.y - pv.y), id};
+      }
+    }
+    for_chunks(todo.size(), threads, [&](std::size_t i0, std::size_t i1) {
+      for (std::size_t i = i0; i < i1; ++i) {
+        const std::uint32_t slot = list_of_[todo[i]];
+        auto& e = lists_[slot].edges;
+        std::sort(e.begin() + own[slot], e.end(), [](const Edge& a, const Edge& b) { return a.key < b.key || (a.key == b.key && a.to < b.to); });
+      }
+    });
+    return added;
+  }
   // Every corner u sees along a line tangent to the obstacles at both ends,
   // sorted by angle, and the box of cells the scan looked at (for changes).
   // Also the boxes of what u sees, for the reach (compute_reach): a query
@@ -416,12 +482,18 @@ class FastPlanner final : public PlannerImpl {
   }
   // Fills u's list in `slot` and returns how many edges it holds. Writes
   // only that slot and thread-local scratch: warm_up runs it on several
-  // threads at once.
-  std::size_t scan_edges(std::uint32_t u, std::uint32_t slot) {
+  // threads at once. Scan::upper scans rows above u and its line to +x
+  // only: the lower quadrants' sights are left as anywhere and the box
+  // reaches the map's bottom (mirror_upper_edges adds the rest of the
+  // edges). Scan::lower_sights then scans the rows below for the sights and
+  // the box alone, keeping the edges.
+  enum class Scan { whole, upper, lower_sights };
+  std::size_t scan_edges(std::uint32_t u, std::uint32_t slot, Scan what = Scan::whole) {
     EdgeList& l = lists_[slot];
     const Pt pu = pos(u);
     const int W = occ_.width(), H = occ_.height();
     Box& box = boxes_[slot];
+    const Box upper_box = box;
     box = {static_cast<int>(pu.x) - 1, static_cast<int>(pu.y) - 1, static_cast<int>(pu.x) + 1, static_cast<int>(pu.y) + 1};
     // Found into scratch, then copied at their exact size (a growing vector
     // would leave half its room unused on many lists).
@@ -434,7 +506,7 @@ class FastPlanner final : public PlannerImpl {
       const auto v = static_cast<std::uint32_t>(lattice(X, Y));
       const double dx = X - pu.x, dy = Y - pu.y;
       if (!(is_node(v) && v != u && tangent(u, dx, dy) && tangent(v, dx, dy))) return false;
-      found.push_back({diamond(dx, dy), v});
+      if (what != Scan::lower_sights) found.push_back({diamond(dx, dy), v});
       return true;
     };
     thread_local std::vector<detail::Cone> cones;
@@ -459,6 +531,7 @@ class FastPlanner final : public PlannerImpl {
     const bool one_cell = m == detail::kQ0 || m == detail::kQ1 || m == detail::kQ2 || m == detail::kQ3;
     const bool falls = m == detail::kQ0 || m == detail::kQ2;  // tangent rays have dx * dy <= 0
     for (int dir : {+1, -1}) {
+     if ((dir > 0 && what != Scan::lower_sights) || (dir < 0 && what != Scan::upper)) {
       cones.assign(1, detail::Cone{});
       if (one_cell) {
         // Upper half: slope dx / dy; lower half: dx / |dy| (cross_strip's frame).
@@ -496,6 +569,7 @@ class FastPlanner final : public PlannerImpl {
         std::swap(cones, next);
       }
       detail::walk_line(occ_, pu, dir, corner);
+     }
       // Along u's own lattice line, as far as one can fly (the walk above
       // stops at the first node).
       int end = UX;
@@ -506,15 +580,23 @@ class FastPlanner final : public PlannerImpl {
       for (int q : {0, 1, 2, 3})
         if ((q == 0 || q == 3) == (dir > 0)) see(q, std::min(UX, end), UY, std::max(UX, end), UY);
     }
-    for (std::size_t q = 0; q < 4; ++q)
+    for (std::size_t q = what == Scan::lower_sights ? 2 : 0; q < 4; ++q)
       l.sees[q] = {static_cast<std::int16_t>(std::floor(seen[q][0])), static_cast<std::int16_t>(std::floor(seen[q][1])),
                    static_cast<std::int16_t>(std::ceil(seen[q][2])), static_cast<std::int16_t>(std::ceil(seen[q][3]))};
+    if (what == Scan::upper) {
+      l.sees[2] = l.sees[3] = Reach{-1, -1, static_cast<std::int16_t>(W + 1), static_cast<std::int16_t>(H + 1)};  // not scanned: anywhere
+      box.y0 = -1;
+    }
     // A line walk may run the width of the map next to the node's rows.
     box.x0 = -1;
     box.x1 = std::max(box.x1, W + 1);
+    if (what == Scan::lower_sights) {  // the upper scan's box, down to where this one looked
+      box.y1 = std::max(box.y1, upper_box.y1);
+      return l.edges.size();
+    }
     std::sort(found.begin(), found.end(), [](const Edge& a, const Edge& b) { return a.key < b.key || (a.key == b.key && a.to < b.to); });
     found.erase(std::unique(found.begin(), found.end(), [](const Edge& a, const Edge& b) { return a.to == b.to; }), found.end());
-    l.edges.assign(found.begin(), found.end());
+    l.edges.assign(found.data(), found.data() + found.size());
     return l.edges.size();
   }
   // A wedge as a range of edge keys: widened past float rounding, and the
@@ -641,16 +723,18 @@ class FastPlanner final : public PlannerImpl {
     flagged_[u] = 1;
   }
 
-  // Whether a path arriving at corner v from r could go on to D, by the
-  // reaches of v's edges (true when they are not known).
+  // Whether a path arriving at corner v from r could go on to D: D in
+  // v's sight within the wedge (by its list's sight boxes), or an edge of
+  // v's in the wedge whose reach, where known, holds D. True when v has no
+  // list.
   bool leads_to_d(std::uint32_t v, Pt r, Pt pv) const {
-    if (!reach_valid_ || list_of_[v] == kNoList) return true;
+    if (list_of_[v] == kNoList) return true;
     Pt from, to;
     taut_wedge(v, r, pv, from, to);
     const EdgeList& l = lists_[list_of_[v]];
     if (sees_in_wedge(l, from, to)) return true;
     return any_edge_in_wedge(v, from, to, [&](std::uint32_t w, bool on_edge, bool, std::size_t j) {
-      return (l.reach.empty() || l.reach[j].holds(dprobe_)) && (!on_edge || taut(v, r, pv, pos(w)));
+      return (!reach_valid_ || l.reach.empty() || l.reach[j].holds(dprobe_)) && (!on_edge || taut(v, r, pv, pos(w)));
     });
   }
 
@@ -1246,8 +1330,10 @@ class FastPlanner final : public PlannerImpl {
   // 15.8 % (89 -> 64 us), CatwalkAlley 86 % (91 -> 77 us), maze_000 400 %,
   // a random 30 % map without the squeeze 13 % (1.61 -> 1.10 ms), rooms of 16
   // cells with no clutter 7.5 % (-13 %); random512-20-0 4.6 % (-10 %, for 750
-  // ms more warm-up), the 10 % map 2 % (+16 %).
-  static constexpr double kLandmarkDetour = 0.07;
+  // ms more warm-up), the 10 % map 2 % (+16 %). Below it warm_up also
+  // leaves out the reach's walk (random512-20-0: 1.6 % of the edges bounded,
+  // the 10 % map 0.7-2.6 %).
+  static constexpr double kOpenGroundDetour = 0.07;
   // A search turns to the landmarks after this many expansions: a shorter
   // one would pay the scan from D for little (den520d's median query
   // expands 35 corners; with the scan on every query it took 16 -> 23 us).
@@ -1290,12 +1376,63 @@ class FastPlanner final : public PlannerImpl {
       y1 = std::max(y1, o.y1);
     }
   };
-  struct EdgeList {
-    std::uint32_t owner = 0;  // node whose edges these are, kNoList once freed
-    std::vector<Edge> edges;
-    std::array<Reach, 4> sees;  // what the owner sees in each closed quadrant
-    std::vector<Reach> reach;   // per edge, while reach_valid_ (compute_reach)
+  // An array of exactly its size: 16 bytes where a vector takes 24.
+  template <class T>
+  class ExactArray {
+   public:
+    std::uint32_t size() const { return n_; }
+    bool empty() const { return n_ == 0; }
+    T* begin() { return p_.get(); }
+    T* end() { return p_.get() + n_; }
+    const T* begin() const { return p_.get(); }
+    const T* end() const { return p_.get() + n_; }
+    T& operator[](std::size_t i) { return p_[i]; }
+    const T& operator[](std::size_t i) const { return p_[i]; }
+    void assign(const T* first, const T* last) {
+      resize(static_cast<std::size_t>(last - first));
+      std::copy(first, last, p_.get());
+    }
+    void assign(std::size_t n, const T& value) {
+      resize(n);
+      std::fill(p_.get(), p_.get() + n, value);
+    }
+    // n elements, the first min(n, size()) kept.
+    void resize(std::size_t n) {
+      std::unique_ptr<T[]> q = n == 0 ? nullptr : std::make_unique_for_overwrite<T[]>(n);
+      if (q) std::copy(p_.get(), p_.get() + std::min<std::size_t>(n, n_), q.get());
+      p_ = std::move(q);
+      n_ = static_cast<std::uint32_t>(n);
+    }
+    void clear() { resize(0); }
+
+   private:
+    std::unique_ptr<T[]> p_;
+    std::uint32_t n_ = 0;
   };
+  // One cache line: a search reads the sights and the edges' place of every
+  // list it expands (88 bytes, two lines for most lists, before 2026-12-24).
+  struct alignas(64) EdgeList {
+    std::uint32_t owner = 0;  // node whose edges these are, kNoList once freed
+    ExactArray<Edge> edges;
+    std::array<Reach, 4> sees;  // what the owner sees in each closed quadrant
+    // Per edge, while reach_valid_ (compute_reach); or none. Its size is
+    // the edges': 8 bytes.
+    class Reaches {
+     public:
+      bool empty() const { return !p_; }
+      void assign(std::size_t n, const Reach& value) {
+        p_ = std::make_unique<Reach[]>(n);
+        std::fill(p_.get(), p_.get() + n, value);
+      }
+      void clear() { p_.reset(); }
+      Reach& operator[](std::size_t i) { return p_[i]; }
+      const Reach& operator[](std::size_t i) const { return p_[i]; }
+
+     private:
+      std::unique_ptr<Reach[]> p_;
+    } reach;
+  };
+  static_assert(sizeof(EdgeList) == 64);
   // Top bit of Edge::to (node ids stay below 2^31): the edge leads to a dead end.
   static constexpr std::uint32_t kDeadEnd = 0x80000000u;
   static constexpr std::uint32_t kNoList = 0xffffffffu;
@@ -1320,9 +1457,9 @@ class FastPlanner final : public PlannerImpl {
   std::size_t lists_at_reach_ = 0;  // lists held when the reach was last computed
   std::size_t bounded_ = 0;         // edges the last compute_reach bounded
   bool cold_reach_off_ = false;
+  bool dead_ends_off_ = false;     // open ground, after warm_up: no reach, no dead-end marks
   bool stop_caching_ = false;      // open ground: corners expanded again use cones, not a new list
   static constexpr std::size_t kOpenListEdges = 30;     // the reach bounded too few edges here: a cold planner stops computing it
-  bool warmed_ = false;       // warm_up() ran (dead ends are then kept marked)
   // Per-query scratch: one per thread, shared by every planner on it, sized
   // to the largest map seen and reused (Detour's way: a fresh planner
   // allocates nothing to search). Entries count for the query whose stamp

@@ -88,9 +88,12 @@ MemoryPlanner::MemoryPlanner(int width, int height, double cell_m, double cleara
     : width_(width), height_(height), cell_m_(cell_m) {
   def_.clearance_m = clearance_m;
   // A planner costs about 10 bytes a cell (the grid as given and inflated,
-  // the occupancy runs, the corner classes), and grows with the edges its
-  // searches cache.
-  const std::size_t per_planner = std::max<std::size_t>(1, static_cast<std::size_t>(width) * static_cast<std::size_t>(height) * 10);
+  // the occupancy runs, the corner classes), 12 on maps of up to some 300 Ki
+  // lattice points (512 x 512), where it keeps a 16-bit run table, and grows
+  // with the edges its searches cache.
+  const std::size_t cells = static_cast<std::size_t>(width) * static_cast<std::size_t>(height);
+  const std::size_t lattice = static_cast<std::size_t>(width + 1) * static_cast<std::size_t>(height);
+  const std::size_t per_planner = std::max<std::size_t>(1, cells * (lattice <= 300 * 1024 ? 12 : 10));
   capacity_ = std::clamp<std::size_t>(budget_bytes / per_planner, 1, 16);
 }
 

@@ -173,6 +173,72 @@ TEST(FastPlanner, LandmarksAreLeftOutOnOpenRandomGround) {
   }
 }
 
+TEST(FastPlanner, AWarmUpLeavesTheReachOutOnOpenGroundOnly) {
+  // On open random ground the reach bounds a few edges in a hundred and few
+  // edges end in a dead end: the warm-up leaves both out, and the sight
+  // boxes alone spare the tests of the segment to D. Rooms keep them.
+  // Either way the lengths are a cold planner's.
+  std::uniform_real_distribution<double> unit(0, 1);
+  auto same_lengths = [&](const ap::Grid& grid, std::mt19937_64& rng) {
+    ap::Planner warm(grid), cold(grid);
+    warm.warm_up();
+    const int n = grid.width();
+    for (int q = 0; q < 200; ++q) {
+      const ap::Vec2 a(std::floor(unit(rng) * n) + 0.5, std::floor(unit(rng) * n) + 0.5), b(std::floor(unit(rng) * n) + 0.5, std::floor(unit(rng) * n) + 0.5);
+      const ap::PlanResult x = warm.plan(a, b), y = cold.plan(a, b);
+      EXPECT_EQ(x.status, y.status) << "query " << q;
+      if (x.found() && y.found()) {
+        EXPECT_NEAR(x.length, y.length, 1e-9) << "query " << q;
+      }
+    }
+    return warm.stats();
+  };
+  std::mt19937_64 rng(52);
+  const ap::PlannerStats open = same_lengths(reference::random_grid(rng, 200, 200, 0.1), rng);
+  EXPECT_FALSE(open.reach);
+  EXPECT_EQ(open.landmarks, 0);
+  EXPECT_EQ(open.lists, open.nodes);
+  const ap::PlannerStats rooms = same_lengths(rooms_grid(rng, 10, 16, 0.08), rng);
+  EXPECT_TRUE(rooms.reach);
+  EXPECT_EQ(rooms.landmarks, 8);
+}
+
+TEST(FastPlanner, AWarmedUpPlannerOnOpenGroundAnswersAsARebuildAfterChanges) {
+  // There the warm-up scans each corner's upper half-plane only and takes
+  // the lower half's edges from the corners below; what a corner sees below
+  // it stays unknown, so a change anywhere under it drops its list too.
+  // Walls that come and go must still give a fresh planner's lengths (with
+  // the lists kept whose upper scan missed a wall below, this fails).
+  std::mt19937_64 rng(53);
+  std::uniform_real_distribution<double> unit(0, 1);
+  for (bool squeeze : {true, false}) {
+    ap::Grid grid = reference::random_grid(rng, 120, 120, 0.1);
+    ap::Planner warm(grid, {ap::Method::fast, squeeze});
+    warm.warm_up();
+    ASSERT_FALSE(warm.stats().reach);  // open ground
+    // Walls 12 cells long, across the map's many long sight lines.
+    std::uniform_int_distribution<int> cell(0, 107);
+    int compared = 0;
+    for (int round = 0; round < 20; ++round) {
+      std::vector<ap::CellChange> changes;
+      const int x = cell(rng), y = cell(rng);
+      for (int d = 0; d < 12; ++d) changes.push_back({round % 2 ? ap::Cell{x + d, y} : ap::Cell{x, y + d}, round % 4 != 3, 1e9});
+      warm.update(changes);
+      for (const auto& c : changes) grid.set(c.cell.x, c.cell.y, c.blocked, c.height_m);
+      ap::Planner fresh(grid, {ap::Method::fast, squeeze});
+      for (int q = 0; q < 40; ++q) {
+        const ap::Vec2 a(std::floor(unit(rng) * 120) + 0.5, std::floor(unit(rng) * 120) + 0.5), b(std::floor(unit(rng) * 120) + 0.5, std::floor(unit(rng) * 120) + 0.5);
+        const ap::PlanResult got = warm.plan(a, b), want = fresh.plan(a, b);
+        ASSERT_EQ(got.status, want.status) << "round " << round;
+        if (!want.found()) continue;
+        ASSERT_NEAR(got.length, want.length, 1e-9) << "round " << round << " query " << q << (squeeze ? " squeeze" : " no squeeze");
+        ++compared;
+      }
+    }
+    EXPECT_GT(compared, 200);
+  }
+}
+
 TEST(FastPlanner, LandmarksLieInTheLargestPieceOfAMapCutIntoPockets) {
   // A random 35 % map without the squeeze winds (detours of some 30 %) and
   // falls apart into pieces. Here a wall along row 3 also cuts off a strip

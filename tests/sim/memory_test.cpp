@@ -77,7 +77,7 @@ TEST(Memory, TakesTurnsBetweenMemoriesWithinItsBudget) {
   PerceivedLayer walled(40, 20), open(40, 20);
   see_wall(walled, 0);
   // Room for one planner only: the memories take turns in it.
-  MemoryPlanner mp(40, 20, 1.0, 0.5, 40 * 20 * 10);
+  MemoryPlanner mp(40, 20, 1.0, 0.5, 40 * 20 * 12);
   EXPECT_EQ(mp.capacity(), 1u);
   for (int round = 0; round < 3; ++round) {
     EXPECT_GT(mp.load(walled).plan({5, 5}, {35, 5}).length, 30.5);

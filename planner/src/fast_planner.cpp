@@ -136,6 +136,19 @@ class FastPlanner final : public PlannerImpl {
   void changed(const Grid& grid, int x0, int y0, int x1, int y1) override {
     const int W = occ_.width(), H = occ_.height();
     const int X0 = std::max(0, x0), Y0 = std::max(0, y0), X1 = std::min(W, x1 + 1), Y1 = std::min(H, y1 + 1);
+    // A list from an upper scan (a warm-up on open ground) has a box down to
+    // the map's bottom, as its lower half was never scanned: it would go for
+    // any change below its corner. So where the change lies below the rows
+    // its upper scan looked at, its lower half is scanned first, on the
+    // cells as they were, for the box it really has (once: the list is
+    // whole from then on). Without it every list above a change went, and
+    // came back cold: queries after a few changes took up to 3x as long.
+    for (std::uint32_t slot = 0; slot < boxes_.size(); ++slot) {
+      const Box& b = boxes_[slot];
+      if (lists_[slot].owner == kNoList || !lower_half_unscanned(lists_[slot]) || b.x1 < x0 || b.x0 > x1 + 1 || b.y1 < y0) continue;
+      const std::uint32_t u = lists_[slot].owner;
+      if (y1 + 1 < static_cast<int>(pos(u).y) - 1) scan_edges(u, slot, Scan::lower_sights);
+    }
     live_nodes_ -= count_nodes(X0, Y0, X1, Y1);
     occ_.refresh(grid, y0, y1);
     live_nodes_ += count_nodes(X0, Y0, X1, Y1);
@@ -584,7 +597,7 @@ class FastPlanner final : public PlannerImpl {
       l.sees[q] = {static_cast<std::int16_t>(std::floor(seen[q][0])), static_cast<std::int16_t>(std::floor(seen[q][1])),
                    static_cast<std::int16_t>(std::ceil(seen[q][2])), static_cast<std::int16_t>(std::ceil(seen[q][3]))};
     if (what == Scan::upper) {
-      l.sees[2] = l.sees[3] = Reach{-1, -1, static_cast<std::int16_t>(W + 1), static_cast<std::int16_t>(H + 1)};  // not scanned: anywhere
+      l.sees[2] = l.sees[3] = Reach{-1, kUnscanned, static_cast<std::int16_t>(W + 1), static_cast<std::int16_t>(H + 1)};  // not scanned: anywhere
       box.y0 = -1;
     }
     // A line walk may run the width of the map next to the node's rows.
@@ -599,6 +612,9 @@ class FastPlanner final : public PlannerImpl {
     l.edges.assign(found.data(), found.data() + found.size());
     return l.edges.size();
   }
+  // A sight box's y0 while its half is not scanned: a box that holds any
+  // point (seen boxes start at row 0 or above).
+  static constexpr std::int16_t kUnscanned = -1;
   // A wedge as a range of edge keys: widened past float rounding, and the
   // keys near its bounds, whose tautness the callers test exactly.
   struct WedgeKeys {
@@ -1433,6 +1449,7 @@ class FastPlanner final : public PlannerImpl {
     } reach;
   };
   static_assert(sizeof(EdgeList) == 64);
+  static bool lower_half_unscanned(const EdgeList& l) { return l.sees[2].y0 == kUnscanned; }
   // Top bit of Edge::to (node ids stay below 2^31): the edge leads to a dead end.
   static constexpr std::uint32_t kDeadEnd = 0x80000000u;
   static constexpr std::uint32_t kNoList = 0xffffffffu;

@@ -206,7 +206,7 @@ TEST(FastPlanner, AWarmUpLeavesTheReachOutOnOpenGroundOnly) {
 TEST(FastPlanner, AWarmedUpPlannerOnOpenGroundAnswersAsARebuildAfterChanges) {
   // There the warm-up scans each corner's upper half-plane only and takes
   // the lower half's edges from the corners below; what a corner sees below
-  // it stays unknown, so a change anywhere under it drops its list too.
+  // it stays unknown until a change below it has its lower half scanned.
   // Walls that come and go must still give a fresh planner's lengths (with
   // the lists kept whose upper scan missed a wall below, this fails).
   std::mt19937_64 rng(53);
@@ -237,6 +237,37 @@ TEST(FastPlanner, AWarmedUpPlannerOnOpenGroundAnswersAsARebuildAfterChanges) {
     }
     EXPECT_GT(compared, 200);
   }
+}
+
+TEST(FastPlanner, AChangeOnOpenGroundKeepsTheListsOfCornersThatDoNotSeeIt) {
+  // A warmed-up list on open ground has no box below its corner until a
+  // change below it scans its lower half. A cell blocked near the bottom of
+  // a tall map is seen from few corners: the others keep their lists (when
+  // a change dropped every list above it, none stayed), and the answers
+  // are still a fresh planner's.
+  std::mt19937_64 rng(57);
+  ap::Grid grid = reference::random_grid(rng, 60, 240, 0.2);
+  grid.set(30, 2, false);
+  ap::Planner warm(grid, {ap::Method::fast, false});
+  warm.warm_up();
+  ASSERT_FALSE(warm.stats().reach);  // open ground
+  const std::size_t before = warm.stats().lists;
+  const std::vector<ap::CellChange> change{{{30, 2}, true, 1e9}};
+  warm.update(change);
+  grid.set(30, 2, true);
+  EXPECT_GT(warm.stats().lists * 10, before * 9) << warm.stats().lists << " of " << before << " lists kept";
+  ap::Planner fresh(grid, {ap::Method::fast, false});
+  std::uniform_real_distribution<double> unit(0, 1);
+  int compared = 0;
+  for (int q = 0; q < 60; ++q) {
+    const ap::Vec2 a(std::floor(unit(rng) * 60) + 0.5, std::floor(unit(rng) * 20) + 0.5), b(std::floor(unit(rng) * 60) + 0.5, std::floor(unit(rng) * 240) + 0.5);
+    const ap::PlanResult got = warm.plan(a, b), want = fresh.plan(a, b);
+    ASSERT_EQ(got.status, want.status);
+    if (!want.found()) continue;
+    ASSERT_NEAR(got.length, want.length, 1e-9) << "query " << q;
+    ++compared;
+  }
+  EXPECT_GT(compared, 30);
 }
 
 TEST(FastPlanner, LandmarksLieInTheLargestPieceOfAMapCutIntoPockets) {

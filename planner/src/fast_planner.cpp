@@ -136,18 +136,26 @@ class FastPlanner final : public PlannerImpl {
   void changed(const Grid& grid, int x0, int y0, int x1, int y1) override {
     const int W = occ_.width(), H = occ_.height();
     const int X0 = std::max(0, x0), Y0 = std::max(0, y0), X1 = std::min(W, x1 + 1), Y1 = std::min(H, y1 + 1);
-    // A list from an upper scan (a warm-up on open ground) has a box down to
-    // the map's bottom, as its lower half was never scanned: it would go for
-    // any change below its corner. So where the change lies below the rows
-    // its upper scan looked at, its lower half is scanned first, on the
-    // cells as they were, for the box it really has (once: the list is
-    // whole from then on). Without it every list above a change went, and
-    // came back cold: queries after a few changes took up to 3x as long.
+    // Every cached scan that looked at the changed area is stale: one pass
+    // over the boxes, before the cells change. (The boxes sit apart from the
+    // lists: this loop reads them all.)
+    auto holds_change = [&](const Box& b) { return !(b.x1 < x0 || b.x0 > x1 + 1 || b.y1 < y0 || b.y0 > y1 + 1); };
     for (std::uint32_t slot = 0; slot < boxes_.size(); ++slot) {
-      const Box& b = boxes_[slot];
-      if (lists_[slot].owner == kNoList || !lower_half_unscanned(lists_[slot]) || b.x1 < x0 || b.x0 > x1 + 1 || b.y1 < y0) continue;
+      if (!holds_change(boxes_[slot])) continue;
+      // A list from an upper scan (a warm-up on open ground) has a box down
+      // to the map's bottom (y0 -1), as its lower half was never scanned: it
+      // would go for any change below its corner. So where the change lies
+      // below the rows its upper scan looked at, its lower half is scanned
+      // first, on the cells as they were, for the box it really has (once:
+      // the list is whole from then on). Without it every list above a
+      // change went, and came back cold: queries after a few changes took
+      // up to 3x as long.
       const std::uint32_t u = lists_[slot].owner;
-      if (y1 + 1 < static_cast<int>(pos(u).y) - 1) scan_edges(u, slot, Scan::lower_sights);
+      if (boxes_[slot].y0 == -1 && lower_half_unscanned(lists_[slot]) && y1 + 1 < static_cast<int>(pos(u).y) - 1) {
+        scan_edges(u, slot, Scan::lower_sights);
+        if (!holds_change(boxes_[slot])) continue;
+      }
+      drop_edges(u);
     }
     live_nodes_ -= count_nodes(X0, Y0, X1, Y1);
     occ_.refresh(grid, y0, y1);
@@ -160,13 +168,6 @@ class FastPlanner final : public PlannerImpl {
     // afresh. (Their own scans looked at the change and go below.)
     for (int Y = Y0; Y <= Y1; ++Y)
       for (int X = X0; X <= X1; ++X) looked_[lattice(X, Y)] = 0;
-    // Every cached scan that looked at the changed area is stale.
-    // (The boxes sit apart from the lists: this loop reads them all.)
-    for (std::uint32_t slot = 0; slot < boxes_.size(); ++slot) {
-      const Box& b = boxes_[slot];
-      if (b.x1 < x0 || b.x0 > x1 + 1 || b.y1 < y0 || b.y0 > y1 + 1) continue;
-      drop_edges(lists_[slot].owner);
-    }
   }
 
   void plan(Pt s, Pt d, PlanResult& out) override {

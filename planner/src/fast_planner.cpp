@@ -104,9 +104,11 @@ class FastPlanner final : public PlannerImpl {
     // detour. On open random ground the reach bounds 1-3 % of the edges
     // (nearly all lie on through routes) and few edges end in a dead end:
     // they cost a quarter of the warm-up there (the walk 13 %, the marks'
-    // pass 16 % on the 10 % map), for queries no faster without them (side
-    // by side, 2026-12-24). The sight boxes that spare tests of the segment
-    // to D come with every list anyway.
+    // pass 16 % on the 10 % map), for queries as fast without them under
+    // ENLSVG's rule (side by side, 2026-12-24; without the squeeze
+    // random512-20-0 queries up to a third slower, mostly for the lower
+    // sights the half scan leaves out: docs/planner.md). The sight boxes
+    // that spare tests of the segment to D come with every list anyway.
     const double detour = local_detour();
     dead_ends_off_ = detour < kOpenGroundDetour;
     if (dead_ends_off_) {

@@ -2,12 +2,15 @@
 // path is free in the grid, starts at S and ends at D, is no shorter than the
 // straight line; both methods agree; a warmed-up planner agrees with a cold one,
 // also on the queries that follow on the same cold planner (its caches, and
-// the reach it computes from them, filling as they run).
+// the reach it computes from them, filling as they run); and after cells
+// change, both updated planners agree with one built afresh on the new map
+// (Planner::update keeps the lists a change does not touch).
 #include "autodrone/planner/planner.hpp"
 
 #include "fuzz_common.hpp"
 
 #include <cmath>
+#include <vector>
 
 namespace ap = autodrone::planner;
 using autodrone::fuzz::require;
@@ -18,10 +21,13 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   // small map keeps the campaign fast; the property tests cover larger ones.
   const int w = in.in(1, 10), h = in.in(1, 10);
   const bool squeeze = in.take<std::uint8_t>() % 2;
+  // Densities from open ground (where warm_up() leaves the lists' lower halves
+  // unscanned) to cluttered.
+  const int percent_blocked = in.in(0, 45);
   ap::Grid g(w, h, 1.0);
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x)
-      if (in.take<std::uint8_t>() % 100 < 35) g.set(x, y, true);
+      if (in.take<std::uint8_t>() % 100 < percent_blocked) g.set(x, y, true);
   // Endpoints on lattice corners, cell centres or anywhere, in and around the map.
   auto point = [&] {
     const int kind = in.take<std::uint8_t>() % 3;
@@ -51,6 +57,29 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     if (!x.found()) continue;
     require(std::abs(x.length - y.length) < 1e-9, "a cold planner's later query disagrees on the length");
     require(ap::path_is_free(g, x.waypoints, squeeze, &why), "a cold planner's later path through an obstacle: " + why);
+  }
+  // Cells change: the warmed-up and the cold planner are updated, a third is
+  // built on the new map, and all three must agree.
+  if (in.left() == 0) return 0;
+  std::vector<ap::CellChange> changes(static_cast<std::size_t>(in.in(1, 4)));
+  for (ap::CellChange& c : changes) {
+    c.cell = {in.in(0, w - 1), in.in(0, h - 1)};
+    c.blocked = !g.blocked(c.cell.x, c.cell.y);
+    g.set(c.cell.x, c.cell.y, c.blocked);
+  }
+  fast.update(changes);
+  warm.update(changes);
+  ap::Planner fresh(g, {ap::Method::fast, squeeze});
+  for (int k = 0; k < 8 && in.left() > 0; ++k) {
+    const ap::Vec2 s2 = point(), d2 = point();
+    const ap::PlanResult x = fresh.plan(s2, d2), y = fast.plan(s2, d2), z = warm.plan(s2, d2);
+    require(x.status == y.status && x.status == z.status, std::string("after a change the planners disagree on the status: fresh ") +
+                                                              ap::to_string(x.status) + ", updated cold " + ap::to_string(y.status) +
+                                                              ", updated warm " + ap::to_string(z.status));
+    if (!x.found()) continue;
+    require(std::abs(x.length - y.length) < 1e-9 && std::abs(x.length - z.length) < 1e-9, "after a change the planners disagree on the length");
+    require(ap::path_is_free(g, z.waypoints, squeeze, &why), "an updated warm planner's path through an obstacle: " + why);
+    require(ap::path_is_free(g, y.waypoints, squeeze, &why), "an updated cold planner's path through an obstacle: " + why);
   }
   return 0;
 }

@@ -558,10 +558,14 @@ class FastPlanner final : public PlannerImpl {
       for (int j = detail::first_strip(pu, dir); !cones.empty() && j >= 0 && j < H; j += dir) {
         // The cells every cone looks at in this row, blocked or not.
         const double h0 = dir > 0 ? j - pu.y : pu.y - (j + 1), h1 = h0 + 1;
-        for (const detail::Cone& c : cones) {
+        // The cones lie left to right, in slope order (each crossing's
+        // children go out in the order of their runs), so the first one's lower
+        // ray and the last one's upper ray bound the row's cells.
+        {
+          const detail::Cone &a = cones.front(), &b = cones.back();
           double xmin = -1, xmax = W + 1.0;
-          if (h0 > 0 && c.lo.d > 0) xmin = pu.x + std::min(c.lo.n / c.lo.d * h0, c.lo.n / c.lo.d * h1);
-          if (h0 > 0 && c.hi.d > 0) xmax = pu.x + std::max(c.hi.n / c.hi.d * h0, c.hi.n / c.hi.d * h1);
+          if (h0 > 0 && a.lo.d > 0) xmin = pu.x + std::min(a.lo.n / a.lo.d * h0, a.lo.n / a.lo.d * h1);
+          if (h0 > 0 && b.hi.d > 0) xmax = pu.x + std::max(b.hi.n / b.hi.d * h0, b.hi.n / b.hi.d * h1);
           if (h0 <= 0) xmin = xmax = pu.x;
           box.x0 = std::min(box.x0, static_cast<int>(std::floor(std::max(-1.0, xmin))) - 1);
           box.x1 = std::max(box.x1, static_cast<int>(std::ceil(std::min(W + 1.0, xmax))) + 1);

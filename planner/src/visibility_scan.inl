@@ -64,6 +64,18 @@ void cross_strip(const Occupancy& occ, Pt r, int dir, int j, const Cone& c, Corn
   // loose, and from a root on the near line only its own x).
   const double ext_lo = c.lo.d > 0 ? r.x + std::min(c.lo.n / c.lo.d * h0, c.lo.n / c.lo.d * h1) : -kInf;
   const double ext_hi = c.hi.d > 0 ? r.x + std::max(c.hi.n / c.hi.d * h0, c.hi.n / c.hi.d * h1) : kInf;
+  auto valid = [](const Cone& k) { return slope_less(k.lo, k.hi) || (slope_equal(k.lo, k.hi) && !k.lo_open && !k.hi_open); };
+  // Most crossings on open ground (72 % of a warm-up's on a random 10 %
+  // map) pass through one run with free cells beyond both sides of the
+  // cone: its one child is the cone itself, no run end is in it, and no
+  // pinch can be (a pinch on the far line touches a blocked cell of this
+  // row). The margin keeps the exact slope tests below on the same side.
+  constexpr double kClear = 1e-6;
+  if (h0 > 0 && it != runs.end() && it->begin < ext_lo - kClear && it->end > ext_hi + kClear) {
+    if constexpr (!std::is_same_v<Seen, std::nullptr_t>) seen(ext_lo, ext_hi);
+    if (valid(c)) out.push_back(c);
+    return;
+  }
   for (; it != runs.end() && it->begin <= xmax; ++it) {
     // A ray arriving in this run goes on inside the row within it, up to the
     // far line (a child's) or to the run's side.
@@ -102,7 +114,7 @@ void cross_strip(const Occupancy& occ, Pt r, int dir, int j, const Cone& c, Corn
         const Slope s{X - r.x, h0};
         if (cone_contains(c, s)) report(X, Ylo, s, X == it->begin);
       }
-    if (!(slope_less(k.lo, k.hi) || (slope_equal(k.lo, k.hi) && !k.lo_open && !k.hi_open))) continue;
+    if (!valid(k)) continue;
     for (int X : {it->begin, it->end}) {
       const Slope s{X - r.x, h1};
       if (cone_contains(k, s)) report(X, Yhi, s, X == it->begin);

@@ -62,10 +62,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   // built on the new map, and all three must agree.
   if (in.left() == 0) return 0;
   std::vector<ap::CellChange> changes(static_cast<std::size_t>(in.in(1, 4)));
-  for (ap::CellChange& c : changes) {
-    c.cell = {in.in(0, w - 1), in.in(0, h - 1)};
-    c.blocked = !g.blocked(c.cell.x, c.cell.y);
-    g.set(c.cell.x, c.cell.y, c.blocked);
+  for (ap::CellChange& change : changes) {
+    change.cell = {in.in(0, w - 1), in.in(0, h - 1)};
+    change.blocked = !g.blocked(change.cell.x, change.cell.y);
+    g.set(change.cell.x, change.cell.y, change.blocked);
   }
   fast.update(changes);
   warm.update(changes);

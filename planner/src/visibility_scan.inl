@@ -150,7 +150,7 @@ void cross_strip(const Occupancy& occ, Pt r, int dir, int j, const Cone& c, Corn
       k.lo_open = true;
       k.lo_seen = false;
     }
-    if (slope_less(k.lo, k.hi) || (slope_equal(k.lo, k.hi) && !k.lo_open && !k.hi_open)) out.push_back(k);
+    if (valid(k)) out.push_back(k);
   }
 }
 

@@ -69,8 +69,19 @@ class Occupancy {
       const auto r = runs(row);
       return static_cast<std::size_t>(std::lower_bound(r.begin(), r.end(), x, [](const Run& run, double v) { return run.end < v; }) - r.begin());
     }
-    const double k = std::clamp(std::ceil(x) - 1, 0.0, static_cast<double>(w_));
-    return ends_upto_[static_cast<std::size_t>(row) * static_cast<std::size_t>(w_ + 1) + static_cast<std::size_t>(k)];
+    // k = ceil(x) - 1 clamped to [0, width]: the last lattice x below x. (By
+    // truncation: std::ceil is a call or a long sequence on baseline x86-64,
+    // and every row crossing asks.)
+    std::size_t k;
+    if (!(x > 1)) {
+      k = 0;
+    } else if (x > w_) {
+      k = static_cast<std::size_t>(w_);
+    } else {
+      const auto t = static_cast<std::size_t>(x);
+      k = t - static_cast<std::size_t>(static_cast<double>(t) == x);
+    }
+    return ends_upto_[static_cast<std::size_t>(row) * static_cast<std::size_t>(w_ + 1) + k];
   }
   std::span<const Run> runs(int row) const {
     const std::size_t y = static_cast<std::size_t>(row);
@@ -126,10 +137,28 @@ struct Slope {
 /// closed): a cone of visibility. The default is every ray into a half-plane.
 struct Cone {
   Slope lo{-1, 0}, hi{1, 0};
+  // lo.n / lo.d and hi.n / hi.d where d > 0 (0 where d == 0): a strip's
+  // crossing needs its rays' x at two heights, by a multiplication each, not
+  // a division (set_lo and set_hi keep them).
+  double lo_u = 0, hi_u = 0;
   bool lo_open = true, hi_open = true;
   // The bound's ray already passed a corner the search took as a turning
   // point: corners further along it are reached as short through that one.
   bool lo_seen = false, hi_seen = false;
+  /// Sets the lower bound to slope s (s.d >= 0), open or closed, not yet seen.
+  void set_lo(Slope s, bool open) {
+    lo = s;
+    lo_u = s.d > 0 ? s.n / s.d : 0;
+    lo_open = open;
+    lo_seen = false;
+  }
+  /// Sets the upper bound to slope s (s.d >= 0), open or closed, not yet seen.
+  void set_hi(Slope s, bool open) {
+    hi = s;
+    hi_u = s.d > 0 ? s.n / s.d : 0;
+    hi_open = open;
+    hi_seen = false;
+  }
 };
 
 /// Takes cone c from root r across cell row j (dir +1 upwards, -1 downwards):

@@ -47,8 +47,8 @@ void cross_strip(const Occupancy& occ, Pt r, int dir, int j, const Cone& c, Corn
   if (h0 > 0) {
     xmin = -1;
     xmax = occ.width() + 1.0;
-    if (c.lo.d > 0) { double u = c.lo.n / c.lo.d; xmin = r.x + std::min(u * h0, u * h1) - 1e-7; }
-    if (c.hi.d > 0) { double u = c.hi.n / c.hi.d; xmax = r.x + std::max(u * h0, u * h1) + 1e-7; }
+    if (c.lo.d > 0) xmin = r.x + std::min(c.lo_u * h0, c.lo_u * h1) - 1e-7;
+    if (c.hi.d > 0) xmax = r.x + std::max(c.hi_u * h0, c.hi_u * h1) + 1e-7;
   }
   const std::size_t first = out.size();
   auto it = runs.begin() + static_cast<std::ptrdiff_t>(occ.first_run_ending_from(j, xmin));
@@ -58,12 +58,12 @@ void cross_strip(const Occupancy& occ, Pt r, int dir, int j, const Cone& c, Corn
   constexpr bool chains = std::is_same_v<decltype(corner(0, 0)), bool>;
   // The rays' x on the near line (from a root on it, the root's own x).
   constexpr double kInf = std::numeric_limits<double>::infinity();
-  const double near_lo = h0 > 0 ? (c.lo.d > 0 ? r.x + c.lo.n / c.lo.d * h0 : -kInf) : r.x;
-  const double near_hi = h0 > 0 ? (c.hi.d > 0 ? r.x + c.hi.n / c.hi.d * h0 : kInf) : r.x;
+  const double near_lo = h0 > 0 ? (c.lo.d > 0 ? r.x + c.lo_u * h0 : -kInf) : r.x;
+  const double near_hi = h0 > 0 ? (c.hi.d > 0 ? r.x + c.hi_u * h0 : kInf) : r.x;
   // The cone's extent over the whole strip, exact (xmin and xmax above are
   // loose, and from a root on the near line only its own x).
-  const double ext_lo = c.lo.d > 0 ? r.x + std::min(c.lo.n / c.lo.d * h0, c.lo.n / c.lo.d * h1) : -kInf;
-  const double ext_hi = c.hi.d > 0 ? r.x + std::max(c.hi.n / c.hi.d * h0, c.hi.n / c.hi.d * h1) : kInf;
+  const double ext_lo = c.lo.d > 0 ? r.x + std::min(c.lo_u * h0, c.lo_u * h1) : -kInf;
+  const double ext_hi = c.hi.d > 0 ? r.x + std::max(c.hi_u * h0, c.hi_u * h1) : kInf;
   auto valid = [](const Cone& k) { return slope_less(k.lo, k.hi) || (slope_equal(k.lo, k.hi) && !k.lo_open && !k.hi_open); };
   // Most crossings on open ground (72 % of a warm-up's on a random 10 %
   // map) pass through one run with free cells beyond both sides of the
@@ -83,10 +83,10 @@ void cross_strip(const Occupancy& occ, Pt r, int dir, int j, const Cone& c, Corn
       if (near_lo <= it->end && near_hi >= it->begin) seen(std::max<double>(it->begin, ext_lo), std::min<double>(it->end, ext_hi));
     Cone k = c;
     auto raise_lo = [&](Slope s) {
-      if (slope_less(k.lo, s)) { k.lo = s; k.lo_open = false; k.lo_seen = false; }
+      if (slope_less(k.lo, s)) k.set_lo(s, false);
     };
     auto lower_hi = [&](Slope s) {
-      if (slope_less(s, k.hi)) { k.hi = s; k.hi_open = false; k.hi_seen = false; }
+      if (slope_less(s, k.hi)) k.set_hi(s, false);
     };
     raise_lo({it->begin - r.x, h1});
     lower_hi({it->end - r.x, h1});
@@ -129,26 +129,22 @@ void cross_strip(const Occupancy& occ, Pt r, int dir, int j, const Cone& c, Corn
   // search finds the first pinch under them, and most crossings end here,
   // with no pinch under any child (a third of a scan's time on a random
   // 10 % map went to copying the children and searching once for each).
-  auto far_x = [&](Slope s) { return r.x + s.n / s.d * h1; };
-  auto p = std::lower_bound(pinches.begin(), pinches.end(), far_x(out[first].lo) - 1e-7, [](int px, double x) { return px < x; });
-  if (p == pinches.end() || *p > far_x(out.back().hi) + 1e-7) return;
+  // (Every child's bounds have d = h1 > 0.)
+  auto p = std::lower_bound(pinches.begin(), pinches.end(), r.x + out[first].lo_u * h1 - 1e-7, [](int px, double x) { return px < x; });
+  if (p == pinches.end() || *p > r.x + out.back().hi_u * h1 + 1e-7) return;
   thread_local std::vector<Cone> cut;
   cut.assign(out.begin() + static_cast<std::ptrdiff_t>(first), out.end());
   out.resize(first);
   for (Cone k : cut) {
-    const double xa = far_x(k.lo), xb = far_x(k.hi);
+    const double xa = r.x + k.lo_u * h1, xb = r.x + k.hi_u * h1;
     while (p != pinches.end() && *p < xa - 1e-7) ++p;
     for (auto q = p; q != pinches.end() && *q <= xb + 1e-7; ++q) {
       Slope s{*q - r.x, h1};
       if (!cone_contains(k, s)) continue;
       Cone left = k;
-      left.hi = s;
-      left.hi_open = true;
-      left.hi_seen = false;
+      left.set_hi(s, true);
       if (slope_less(left.lo, left.hi)) out.push_back(left);
-      k.lo = s;
-      k.lo_open = true;
-      k.lo_seen = false;
+      k.set_lo(s, true);
     }
     if (valid(k)) out.push_back(k);
   }

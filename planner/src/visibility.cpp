@@ -16,6 +16,8 @@ Occupancy::Occupancy(const Grid& grid, bool allow_squeeze)
     pinch_cap_ = static_cast<std::size_t>(w_) + 2;
     pinches_.resize(pinch_cap_ * (static_cast<std::size_t>(h_) + 1));
     pinch_count_.assign(static_cast<std::size_t>(h_) + 1, 0);
+    pinch_words_ = (static_cast<std::size_t>(w_) + 1 + 63) / 64;
+    pinch_bits_.assign(pinch_words_ * (static_cast<std::size_t>(h_) + 1), 0);
   }
   masks_.resize(static_cast<std::size_t>(w_ + 1) * static_cast<std::size_t>(h_ + 1));
   refresh(grid, 0, h_ - 1);
@@ -98,6 +100,9 @@ void Occupancy::rebuild_line(int Y) {
     n += static_cast<std::size_t>(masks[X] == (kQ0 | kQ2) || masks[X] == (kQ1 | kQ3));
   }
   pinch_count_[static_cast<std::size_t>(Y)] = static_cast<std::uint32_t>(n);
+  std::uint64_t* bits = &pinch_bits_[static_cast<std::size_t>(Y) * pinch_words_];
+  std::fill(bits, bits + pinch_words_, 0);
+  for (std::size_t i = 0; i < n; ++i) bits[static_cast<std::size_t>(p[i]) >> 6] |= std::uint64_t{1} << (p[i] & 63);
 }
 
 bool Occupancy::point_free(Pt p) const { return point_in_free_cells(*this, p, squeeze_); }

@@ -63,6 +63,27 @@ class Occupancy {
     const std::size_t y = static_cast<std::size_t>(Y);
     return {pinches_.data() + y * pinch_cap_, pinch_count_[y]};
   }
+  /// Whether a pinch point lies on lattice line Y at an x in [x0, x1]
+  /// (without the squeeze; x0 > x1 is an empty range).
+  bool any_pinch(int Y, double x0, double x1) const {
+    if (!(x1 >= 0) || !(x0 <= w_)) return false;
+    // The integers from ceil(x0) to floor(x1), clamped to the line.
+    std::int64_t i0 = 0, i1 = w_;
+    if (x0 > 0) {
+      i0 = static_cast<std::int64_t>(x0);
+      i0 += static_cast<double>(i0) < x0;
+    }
+    if (x1 < w_) i1 = static_cast<std::int64_t>(x1);
+    if (i0 > i1) return false;
+    const std::uint64_t* w = &pinch_bits_[static_cast<std::size_t>(Y) * pinch_words_];
+    const std::size_t w0 = static_cast<std::size_t>(i0) >> 6, w1 = static_cast<std::size_t>(i1) >> 6;
+    const std::uint64_t m0 = ~std::uint64_t{0} << (i0 & 63), m1 = ~std::uint64_t{0} >> (63 - (i1 & 63));
+    if (w0 == w1) return (w[w0] & m0 & m1) != 0;
+    if ((w[w0] & m0) != 0 || (w[w1] & m1) != 0) return true;
+    for (std::size_t k = w0 + 1; k < w1; ++k)
+      if (w[k] != 0) return true;
+    return false;
+  }
   /// Index in runs(row) of the first run whose end is >= x (runs(row).size() if none).
   std::size_t first_run_ending_from(int row, double x) const {
     if (ends_upto_.empty()) {
@@ -78,8 +99,8 @@ class Occupancy {
     } else if (x > w_) {
       k = static_cast<std::size_t>(w_);
     } else {
-      const auto t = static_cast<std::size_t>(x);
-      k = t - static_cast<std::size_t>(static_cast<double>(t) == x);
+      const auto t = static_cast<std::int64_t>(x);  // (a signed conversion is one instruction)
+      k = static_cast<std::size_t>(t - (static_cast<double>(t) == x));
     }
     return ends_upto_[static_cast<std::size_t>(row) * static_cast<std::size_t>(w_ + 1) + k];
   }
@@ -120,6 +141,12 @@ class Occupancy {
   static constexpr std::size_t kRunTableMax = 300 * 1024;
   std::vector<std::uint16_t> ends_upto_;
   std::vector<int> pinches_;
+  // The same pinches as one bit per lattice point and line: whether any lies
+  // under a crossing's children costs a word or two, where a binary search
+  // was a coin toss at each step (1.7 M mispredicted branches in a warm-up
+  // of the 10 % map).
+  std::size_t pinch_words_ = 0;
+  std::vector<std::uint64_t> pinch_bits_;
   std::vector<std::uint32_t> pinch_count_;
 };
 

@@ -123,15 +123,15 @@ void cross_strip(const Occupancy& occ, Pt r, int dir, int j, const Cone& c, Corn
   }
   if (occ.allow_squeeze() || out.size() == first) return;
   // Without the squeeze a pinch point is an obstacle: cut its ray out.
-  const auto pinches = occ.pinches_on_line(Yhi);
-  if (pinches.empty()) return;
   // The children lie left to right, one in each run the cone passed: one
-  // search finds the first pinch under them, and most crossings end here,
-  // with no pinch under any child (a third of a scan's time on a random
-  // 10 % map went to copying the children and searching once for each).
+  // look at the line's pinch bits tells whether any pinch lies under them,
+  // and most crossings end here (a third of a scan's time on a random 10 %
+  // map once went to copying the children and searching once for each).
   // (Every child's bounds have d = h1 > 0.)
-  auto p = std::lower_bound(pinches.begin(), pinches.end(), r.x + out[first].lo_u * h1 - 1e-7, [](int px, double x) { return px < x; });
-  if (p == pinches.end() || *p > r.x + out.back().hi_u * h1 + 1e-7) return;
+  const double under_lo = r.x + out[first].lo_u * h1 - 1e-7, under_hi = r.x + out.back().hi_u * h1 + 1e-7;
+  if (!occ.any_pinch(Yhi, under_lo, under_hi)) return;
+  const auto pinches = occ.pinches_on_line(Yhi);
+  auto p = std::lower_bound(pinches.begin(), pinches.end(), under_lo, [](int px, double x) { return px < x; });
   thread_local std::vector<Cone> cut;
   cut.assign(out.begin() + static_cast<std::ptrdiff_t>(first), out.end());
   out.resize(first);

@@ -99,6 +99,35 @@ TEST(Visibility, ConesReportEveryCornerAPathCanBendAtAndOnlyVisibleOnes) {
   EXPECT_GT(bends, 5000);
 }
 
+TEST(Visibility, AnyPinchMatchesThePinchList) {
+  // The pinch bits answer whether a pinch lies in [x0, x1] on a line: as the
+  // sorted list says, for ranges that start and end anywhere (inside a word,
+  // across words, past the line's ends), also after cells change.
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> unit(0, 1);
+  for (auto [w, h] : {std::pair{63, 40}, std::pair{200, 150}}) {
+    ap::Grid g = reference::random_grid(rng, w, h, 0.35);
+    dt::Occupancy occ(g, false);
+    auto check = [&](const char* when) {
+      std::size_t hits = 0;
+      for (int q = 0; q < 20000; ++q) {
+        const int Y = static_cast<int>(unit(rng) * (h + 1));
+        auto at = [&] { return unit(rng) < 0.3 ? std::floor(unit(rng) * (w + 5)) - 2 : unit(rng) * (w + 4) - 2; };
+        double x0 = at(), x1 = unit(rng) < 0.5 ? x0 + unit(rng) * 6 : at();
+        bool want = false;
+        for (int px : occ.pinches_on_line(Y)) want |= x0 <= px && px <= x1;
+        hits += want;
+        ASSERT_EQ(occ.any_pinch(Y, x0, x1), want) << w << " x " << h << " " << when << ", line " << Y << ", x " << x0 << " .. " << x1;
+      }
+      EXPECT_GT(hits, 2000u) << when;  // the ranges do hold pinches
+    };
+    check("as built");
+    for (int k = 0; k < 500; ++k) g.set(static_cast<int>(unit(rng) * w), static_cast<int>(unit(rng) * 20), unit(rng) < 0.5);
+    occ.refresh(g, 0, 19);
+    check("after a change");
+  }
+}
+
 TEST(Visibility, FirstRunEndingFromMatchesItsDefinition) {
   // Maps of up to 512 x 512 answer from a table of run counts, larger ones
   // by a binary search: both must give the first run whose end is >= x, also

@@ -39,43 +39,39 @@ void cross_strip(const Occupancy& occ, Pt r, int dir, int j, const Cone& c, Corn
   const double ylo = dir > 0 ? std::max(r.y, static_cast<double>(j)) : std::min(r.y, static_cast<double>(j + 1));
   const double yhi = dir > 0 ? j + 1.0 : static_cast<double>(j);
   const double h0 = std::abs(ylo - r.y), h1 = std::abs(yhi - r.y);
-  const int Ylo = static_cast<int>(ylo), Yhi = static_cast<int>(yhi);
-  const auto runs = occ.runs(j);
-  // x-range the cone covers in this strip (loose; the exact test follows). From
-  // a root on the near line only the run holding the root counts.
-  double xmin = r.x, xmax = r.x;
-  if (h0 > 0) {
-    xmin = -1;
-    xmax = occ.width() + 1.0;
-    if (c.lo.d > 0) xmin = r.x + std::min(c.lo_u * h0, c.lo_u * h1) - 1e-7;
-    if (c.hi.d > 0) xmax = r.x + std::max(c.hi_u * h0, c.hi_u * h1) + 1e-7;
-  }
-  const std::size_t first = out.size();
-  auto it = runs.begin() + static_cast<std::ptrdiff_t>(occ.first_run_ending_from(j, xmin));
-  // A corner callback returning bool says whether it took the corner as a
-  // turning point; then corners further along the same bound ray are not
-  // reported (see Cone::lo_seen). A void one is told of every corner.
-  constexpr bool chains = std::is_same_v<decltype(corner(0, 0)), bool>;
-  // The rays' x on the near line (from a root on it, the root's own x).
   constexpr double kInf = std::numeric_limits<double>::infinity();
-  const double near_lo = h0 > 0 ? (c.lo.d > 0 ? r.x + c.lo_u * h0 : -kInf) : r.x;
-  const double near_hi = h0 > 0 ? (c.hi.d > 0 ? r.x + c.hi_u * h0 : kInf) : r.x;
-  // The cone's extent over the whole strip, exact (xmin and xmax above are
-  // loose, and from a root on the near line only its own x).
+  // The cone's extent over the whole strip, exact (from a root on the near
+  // line, xmin and xmax below take only its own x).
   const double ext_lo = c.lo.d > 0 ? r.x + std::min(c.lo_u * h0, c.lo_u * h1) : -kInf;
   const double ext_hi = c.hi.d > 0 ? r.x + std::max(c.hi_u * h0, c.hi_u * h1) : kInf;
+  // x-range the cone covers in this strip (loose; the exact test follows). From
+  // a root on the near line only the run holding the root counts.
+  const double xmin = h0 > 0 ? (c.lo.d > 0 ? ext_lo - 1e-7 : -1) : r.x;
+  const auto runs = occ.runs(j);
+  auto it = runs.begin() + static_cast<std::ptrdiff_t>(occ.first_run_ending_from(j, xmin));
   auto valid = [](const Cone& k) { return slope_less(k.lo, k.hi) || (slope_equal(k.lo, k.hi) && !k.lo_open && !k.hi_open); };
   // Most crossings on open ground (72 % of a warm-up's on a random 10 %
   // map) pass through one run with free cells beyond both sides of the
   // cone: its one child is the cone itself, no run end is in it, and no
   // pinch can be (a pinch on the far line touches a blocked cell of this
   // row). The margin keeps the exact slope tests below on the same side.
+  // (Tested first, with only what it needs computed.)
   constexpr double kClear = 1e-6;
   if (h0 > 0 && it != runs.end() && it->begin < ext_lo - kClear && it->end > ext_hi + kClear) {
     if constexpr (!std::is_same_v<Seen, std::nullptr_t>) seen(ext_lo, ext_hi);
     if (valid(c)) out.push_back(c);
     return;
   }
+  const double xmax = h0 > 0 ? (c.hi.d > 0 ? ext_hi + 1e-7 : occ.width() + 1.0) : r.x;
+  const int Ylo = static_cast<int>(ylo), Yhi = static_cast<int>(yhi);
+  const std::size_t first = out.size();
+  // A corner callback returning bool says whether it took the corner as a
+  // turning point; then corners further along the same bound ray are not
+  // reported (see Cone::lo_seen). A void one is told of every corner.
+  constexpr bool chains = std::is_same_v<decltype(corner(0, 0)), bool>;
+  // The rays' x on the near line (from a root on it, the root's own x).
+  const double near_lo = h0 > 0 ? (c.lo.d > 0 ? r.x + c.lo_u * h0 : -kInf) : r.x;
+  const double near_hi = h0 > 0 ? (c.hi.d > 0 ? r.x + c.hi_u * h0 : kInf) : r.x;
   for (; it != runs.end() && it->begin <= xmax; ++it) {
     // A ray arriving in this run goes on inside the row within it, up to the
     // far line (a child's) or to the run's side.

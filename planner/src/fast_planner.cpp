@@ -525,7 +525,6 @@ class FastPlanner final : public PlannerImpl {
       if (what != Scan::lower_sights) found.push_back({diamond(dx, dy), v});
       return true;
     };
-    thread_local std::vector<detail::Cone> cones;
     thread_local std::vector<detail::Cone> next;
     // What u sees in each closed quadrant, as a box (quadrant q as the kQ bits
     // number the cells): the start of the reaches (compute_reach).
@@ -548,40 +547,65 @@ class FastPlanner final : public PlannerImpl {
     const bool falls = m == detail::kQ0 || m == detail::kQ2;  // tangent rays have dx * dy <= 0
     for (int dir : {+1, -1}) {
      if ((dir > 0 && what != Scan::lower_sights) || (dir < 0 && what != Scan::upper)) {
-      cones.assign(1, detail::Cone{});
-      if (one_cell) {
-        // Upper half: slope dx / dy; lower half: dx / |dy| (cross_strip's frame).
-        detail::Cone& c = cones[0];
-        if (falls == (dir > 0)) c.set_hi({0, 1}, false);
-        else c.set_lo({0, 1}, false);
+      // Each cone goes on by itself, row after row, its children waiting on
+      // a stack: the edges are sorted after, and the box and the sights are
+      // unions, so the order does not matter.
+      struct Pending {
+        detail::Cone cone;
+        int j;
+      };
+      thread_local std::vector<Pending> stack;
+      stack.clear();
+      {
+        detail::Cone c;
+        if (one_cell) {
+          // Upper half: slope dx / dy; lower half: dx / |dy| (cross_strip's frame).
+          if (falls == (dir > 0)) c.set_hi({0, 1}, false);
+          else c.set_lo({0, 1}, false);
+        }
+        stack.push_back({c, detail::first_strip(pu, dir)});
       }
-      for (int j = detail::first_strip(pu, dir); !cones.empty() && j >= 0 && j < H; j += dir) {
-        // The rows every cone looks at (the box's x extent is the map's
-        // width: see below).
-        box.y0 = std::min(box.y0, j);
-        box.y1 = std::max(box.y1, j + 1);
-        // What u sees in this row: the parts of its free runs that the rays
-        // arriving at its near line enter, not only what the rays running
-        // free through the whole row (the children) cover. A ray cut inside
-        // the row sees it up to the cut, and a D there, just short of a
-        // blocked cell, is in sight. (While only the children counted, 2
-        // queries of 1 780 on random512-20-0 came out longer.) The near line
-        // itself was seen from the row before.
-        // The quadrants' boxes start at u's x, so only the row's outermost
-        // x on either side counts: taken once a row (a test per crossing
-        // was a coin toss).
-        const int right = dir > 0 ? 0 : 3, left = dir > 0 ? 1 : 2;
-        double row_x0 = std::numeric_limits<double>::infinity(), row_x1 = -row_x0;
-        auto seen_in_row = [&](double x0, double x1) {
-          row_x0 = std::min(row_x0, x0);
-          row_x1 = std::max(row_x1, x1);
-        };
-        next.clear();
-        for (const detail::Cone& c : cones) detail::cross_strip(occ_, pu, dir, j, c, corner, next, seen_in_row);
-        if (row_x1 >= pu.x) see(right, pu.x, j, row_x1, j + 1);
-        if (row_x0 <= pu.x) see(left, row_x0, j, pu.x, j + 1);
-        std::swap(cones, next);
+      // What u sees: the parts of the rows' free runs that the rays arriving
+      // at their near lines enter, not only what the rays running free
+      // through a whole row (the children) cover. A ray cut inside a row
+      // sees it up to the cut, and a D there, just short of a blocked cell,
+      // is in sight. (While only the children counted, 2 queries of 1 780 on
+      // random512-20-0 came out longer.) A near line was seen from the row
+      // before. The quadrants' boxes start at u's x, so only the outermost x
+      // on either side counts, and the rows where any part lay on that side.
+      const int right = dir > 0 ? 0 : 3, left = dir > 0 ? 1 : 2;
+      double right_x1 = pu.x, left_x0 = pu.x;
+      int right_y0 = H, right_y1 = -1, left_y0 = H, left_y1 = -1;
+      while (!stack.empty()) {
+        detail::Cone c = stack.back().cone;
+        int j = stack.back().j;
+        stack.pop_back();
+        for (; j >= 0 && j < H; j += dir) {
+          // The rows the cones look at (the box's x extent is the map's
+          // width: see below).
+          box.y0 = std::min(box.y0, j);
+          box.y1 = std::max(box.y1, j + 1);
+          auto seen_in_row = [&](double x0, double x1) {
+            right_x1 = std::max(right_x1, x1);
+            left_x0 = std::min(left_x0, x0);
+            if (x1 >= pu.x) {
+              right_y0 = std::min(right_y0, j);
+              right_y1 = std::max(right_y1, j + 1);
+            }
+            if (x0 <= pu.x) {
+              left_y0 = std::min(left_y0, j);
+              left_y1 = std::max(left_y1, j + 1);
+            }
+          };
+          next.clear();
+          detail::cross_strip(occ_, pu, dir, j, c, corner, next, seen_in_row);
+          if (next.empty()) break;
+          for (std::size_t i = next.size() - 1; i > 0; --i) stack.push_back({next[i], j + dir});
+          c = next[0];
+        }
       }
+      if (right_y0 < right_y1) see(right, pu.x, right_y0, right_x1, right_y1);
+      if (left_y0 < left_y1) see(left, left_x0, left_y0, pu.x, left_y1);
       detail::walk_line(occ_, pu, dir, corner);
      }
       // Along u's own lattice line, as far as one can fly (the walk above

@@ -610,11 +610,7 @@ class FastPlanner final : public PlannerImpl {
      }
       // Along u's own lattice line, as far as one can fly (the walk above
       // stops at the first node).
-      int end = UX;
-      for (int c = dir > 0 ? UX : UX - 1; c >= 0 && c < W && !(occ_.blocked(c, UY - 1) && occ_.blocked(c, UY)); c += dir) {
-        end = dir > 0 ? c + 1 : c;
-        if (!occ_.allow_squeeze() && occ_.is_pinch(end, UY)) break;
-      }
+      const int end = occ_.line_end(UX, UY, dir);
       for (int q : {0, 1, 2, 3})
         if ((q == 0 || q == 3) == (dir > 0)) see(q, std::min(UX, end), UY, std::max(UX, end), UY);
     }

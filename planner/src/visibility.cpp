@@ -1,6 +1,7 @@
 #include "visibility.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 
 namespace autodrone::planner::detail {
@@ -19,6 +20,8 @@ Occupancy::Occupancy(const Grid& grid, bool allow_squeeze)
     pinch_words_ = (static_cast<std::size_t>(w_) + 1 + 63) / 64;
     pinch_bits_.assign(pinch_words_ * (static_cast<std::size_t>(h_) + 1), 0);
   }
+  free_words_ = (static_cast<std::size_t>(w_) + 2 + 63) / 64;
+  free_bits_.assign(free_words_ * (static_cast<std::size_t>(h_) + 2), 0);
   masks_.resize(static_cast<std::size_t>(w_ + 1) * static_cast<std::size_t>(h_ + 1));
   refresh(grid, 0, h_ - 1);
 }
@@ -63,6 +66,9 @@ std::uint32_t Occupancy::scan_row(int row, Run* runs) {
   // map makes every such branch a coin toss. Each slot is written until its
   // run is complete; the spare slot after the last run takes the last writes.
   const std::uint8_t* c = &cells_[static_cast<std::size_t>(row + 1) * stride_ + 1];  // c[-1], c[w_] are border
+  std::uint64_t* bits = &free_bits_[static_cast<std::size_t>(row + 1) * free_words_];
+  std::fill(bits, bits + free_words_, 0);
+  for (int x = 0; x < w_; ++x) bits[static_cast<std::size_t>(x + 1) >> 6] |= std::uint64_t{c[x] ^ 1u} << ((x + 1) & 63);
   std::size_t begins = 0, ends = 0;
   if (ends_upto_.empty()) {
     for (int x = 0; x < w_; ++x) {
@@ -103,6 +109,47 @@ void Occupancy::rebuild_line(int Y) {
   std::uint64_t* bits = &pinch_bits_[static_cast<std::size_t>(Y) * pinch_words_];
   std::fill(bits, bits + pinch_words_, 0);
   for (std::size_t i = 0; i < n; ++i) bits[static_cast<std::size_t>(p[i]) >> 6] |= std::uint64_t{1} << (p[i] & 63);
+}
+
+int Occupancy::line_end(int X, int Y, int dir) const {
+  // Bit i of the two rows beside the line: cell i - 1 below and above.
+  const std::uint64_t* below = &free_bits_[static_cast<std::size_t>(Y) * free_words_];
+  const std::uint64_t* above = below + free_words_;
+  int end;
+  if (dir > 0) {  // the first blocked piece from cell X on (bit X + 1)
+    for (int i = X + 1;; i = (i | 63) + 1) {
+      const std::size_t k = static_cast<std::size_t>(i) >> 6;
+      const std::uint64_t blocked = ~(below[k] | above[k]) >> (i & 63);
+      if (blocked != 0) {
+        end = i + std::countr_zero(blocked) - 1;
+        break;
+      }
+    }
+  } else {  // the last blocked piece before cell X - 1 (bit X)
+    for (int i = X;; i = (i & ~63) - 1) {
+      const std::size_t k = static_cast<std::size_t>(i) >> 6;
+      const std::uint64_t blocked = ~(below[k] | above[k]) << (63 - (i & 63));
+      if (blocked != 0) {
+        end = i - std::countl_zero(blocked);
+        break;
+      }
+    }
+  }
+  if (squeeze_ || end == X) return end;
+  // The first pinch point past X, if it comes before that end.
+  const std::uint64_t* w = &pinch_bits_[static_cast<std::size_t>(Y) * pinch_words_];
+  if (dir > 0) {
+    for (int i = X + 1; i < end; i = (i | 63) + 1) {
+      const std::uint64_t p = w[static_cast<std::size_t>(i) >> 6] >> (i & 63);
+      if (p != 0) return std::min(end, i + std::countr_zero(p));
+    }
+  } else {
+    for (int i = X - 1; i > end; i = (i & ~63) - 1) {
+      const std::uint64_t p = w[static_cast<std::size_t>(i) >> 6] << (63 - (i & 63));
+      if (p != 0) return std::max(end, i - std::countl_zero(p));
+    }
+  }
+  return end;
 }
 
 bool Occupancy::point_free(Pt p) const { return point_in_free_cells(*this, p, squeeze_); }

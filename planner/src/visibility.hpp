@@ -84,6 +84,12 @@ class Occupancy {
       if (w[k] != 0) return true;
     return false;
   }
+  /// How far a drone flies along lattice line Y from lattice x X in direction
+  /// dir (+1: +x, -1: -x): the last lattice x it reaches, X itself if it
+  /// cannot start. A unit piece of the line is passable while a cell on
+  /// either side of it is free; without the squeeze a pinch point ends the
+  /// flight there. (By the rows' free bits: a word per 64 cells.)
+  int line_end(int X, int Y, int dir) const;
   /// Index in runs(row) of the first run whose end is >= x (runs(row).size() if none).
   std::size_t first_run_ending_from(int row, double x) const {
     if (ends_upto_.empty()) {
@@ -139,6 +145,10 @@ class Occupancy {
   // table of 2 MB in each of the simulation's planners on such a map is
   // more memory than its queries are worth.
   static constexpr std::size_t kRunTableMax = 300 * 1024;
+  // Per row, one bit a cell, bit x + 1 for cell x (the border cells -1 and
+  // width() are 0); row -1 and row height() (all blocked) at the ends.
+  std::size_t free_words_ = 0;
+  std::vector<std::uint64_t> free_bits_;
   std::vector<std::uint16_t> ends_upto_;
   std::vector<int> pinches_;
   // The same pinches as one bit per lattice point and line: whether any lies

@@ -99,6 +99,52 @@ TEST(Visibility, ConesReportEveryCornerAPathCanBendAtAndOnlyVisibleOnes) {
   EXPECT_GT(bends, 5000);
 }
 
+TEST(Visibility, LineEndMatchesACellByCellWalk) {
+  // How far one flies along a lattice line, by the rows' free bits: as a
+  // walk cell by cell finds it (a piece passable while a cell beside it is
+  // free; without the squeeze a pinch point ends it), from every lattice
+  // point of lines at the map's edges and inside it, both ways, with and
+  // without the squeeze, also after cells change.
+  std::mt19937_64 rng(12);
+  for (auto [w, h] : {std::pair{70, 9}, std::pair{300, 12}}) {
+    for (double density : {0.05, 0.4}) {
+      ap::Grid g = reference::random_grid(rng, w, h, density);
+      for (bool squeeze : {false, true}) {
+        dt::Occupancy occ(g, squeeze);
+        auto walk = [&](int X, int Y, int dir) {
+          int end = X;
+          for (int c = dir > 0 ? X : X - 1; c >= 0 && c < w && !(occ.blocked(c, Y - 1) && occ.blocked(c, Y)); c += dir) {
+            end = dir > 0 ? c + 1 : c;
+            if (!squeeze && occ.is_pinch(end, Y)) break;
+          }
+          return end;
+        };
+        auto check = [&](const char* when) {
+          std::size_t far = 0;
+          for (int Y = 0; Y <= h; ++Y) {
+            for (int X = 0; X <= w; ++X) {
+              for (int dir : {+1, -1}) {
+                const int want = walk(X, Y, dir);
+                far += std::abs(want - X) > 64;
+                ASSERT_EQ(occ.line_end(X, Y, dir), want) << w << " x " << h << " at " << density << (squeeze ? " squeeze " : " ") << when
+                                                         << ", from (" << X << ", " << Y << ") dir " << dir;
+              }
+            }
+          }
+          if (density < 0.1) {
+            EXPECT_GT(far, 0u) << when;  // flights across words
+          }
+        };
+        check("as built");
+        ap::Grid changed = g;
+        for (int k = 0; k < 60; ++k) changed.set(static_cast<int>(rng() % w), static_cast<int>(rng() % 4), rng() % 2 == 0);
+        occ.refresh(changed, 0, 3);
+        check("after a change");
+      }
+    }
+  }
+}
+
 TEST(Visibility, AnyPinchMatchesThePinchList) {
   // The pinch bits answer whether a pinch lies in [x0, x1] on a line: as the
   // sorted list says, for ranges that start and end anywhere (inside a word,

@@ -99,6 +99,17 @@ TEST(Visibility, ConesReportEveryCornerAPathCanBendAtAndOnlyVisibleOnes) {
   EXPECT_GT(bends, 5000);
 }
 
+// Runs check("as built"), sets `changes` random cells of rows 0 .. rows - 1
+// of g to random values, refreshes occ on them and runs check("after a
+// change").
+template <class Check>
+void check_before_and_after_a_change(ap::Grid& g, dt::Occupancy& occ, std::mt19937_64& rng, int rows, int changes, Check check) {
+  check("as built");
+  for (int k = 0; k < changes; ++k) g.set(static_cast<int>(rng() % static_cast<unsigned>(g.width())), static_cast<int>(rng() % static_cast<unsigned>(rows)), rng() % 2 == 0);
+  occ.refresh(g, 0, rows - 1);
+  check("after a change");
+}
+
 TEST(Visibility, LineEndMatchesACellByCellWalk) {
   // How far one flies along a lattice line, by the rows' free bits: as a
   // walk cell by cell finds it (a piece passable while a cell beside it is
@@ -135,11 +146,7 @@ TEST(Visibility, LineEndMatchesACellByCellWalk) {
             EXPECT_GT(far, 0u) << when;  // flights across words
           }
         };
-        check("as built");
-        ap::Grid changed = g;
-        for (int k = 0; k < 60; ++k) changed.set(static_cast<int>(rng() % w), static_cast<int>(rng() % 4), rng() % 2 == 0);
-        occ.refresh(changed, 0, 3);
-        check("after a change");
+        check_before_and_after_a_change(g, occ, rng, 4, 60, check);
       }
     }
   }
@@ -167,10 +174,7 @@ TEST(Visibility, AnyPinchMatchesThePinchList) {
       }
       EXPECT_GT(hits, 2000u) << when;  // the ranges do hold pinches
     };
-    check("as built");
-    for (int k = 0; k < 500; ++k) g.set(static_cast<int>(unit(rng) * w), static_cast<int>(unit(rng) * 20), unit(rng) < 0.5);
-    occ.refresh(g, 0, 19);
-    check("after a change");
+    check_before_and_after_a_change(g, occ, rng, 20, 500, check);
   }
 }
 

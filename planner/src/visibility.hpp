@@ -176,7 +176,8 @@ struct Cone {
   Slope lo{-1, 0}, hi{1, 0};
   // lo.n / lo.d and hi.n / hi.d where d > 0 (0 where d == 0): a strip's
   // crossing needs its rays' x at two heights, by a multiplication each, not
-  // a division (set_lo and set_hi keep them).
+  // a division. Derived, so lo and hi are written only through set_lo and
+  // set_hi, which keep them.
   double lo_u = 0, hi_u = 0;
   bool lo_open = true, hi_open = true;
   // The bound's ray already passed a corner the search took as a turning

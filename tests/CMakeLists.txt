@@ -4,6 +4,7 @@ include(GoogleTest)
 add_executable(planner_tests
   planner/grid_test.cpp
   planner/visibility_test.cpp
+  planner/planner_impl_test.cpp
   planner/planner_test.cpp
   planner/fast_planner_test.cpp
   planner/paper_planner_test.cpp

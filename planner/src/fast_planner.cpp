@@ -181,7 +181,15 @@ class FastPlanner final : public PlannerImpl {
     dprobe_ = Reach::probe(d);
     Scratch& q = scratch();
     q_ = &q;
-    if (q.search.size() < n + 2) q.search.reset(n + 2);
+    if (q.search.size() < n + 2) {
+      // A search on a small map reaches nearly every page of its entries,
+      // each first read and then written: those are mapped in at once (an
+      // 80 x 80 map's first query in a new process: 47 -> 33 page faults,
+      // the 26 of its entries in one call). A larger map's search reaches a
+      // part of them, which the system maps as it does.
+      const bool small = (n + 2) * sizeof(NodeSearch) <= kMappedInSearchBytes;
+      q.search.reset(n + 2, small ? SearchArray::Pages::mapped_in : SearchArray::Pages::lazy);
+    }
     if (++q.query == kMaxQuery) {  // stamps would wrap: forget them all
       q.search.clear();
       q.query = 1;
@@ -1522,13 +1530,15 @@ class FastPlanner final : public PlannerImpl {
     std::uint32_t parent = 0;
     std::uint32_t stamp = 0;  // 2 * query once g is set, + 1 once expanded
   };
+  using SearchArray = detail::ZeroedArray<NodeSearch>;
+  static constexpr std::size_t kMappedInSearchBytes = 256 * 1024;  // a map of up to ~128 x 128 cells
   struct Scratch {
     // One entry per lattice point of the largest map planned on. Zeroed
     // memory is a valid "never reached", so it comes from calloc: the system
     // hands out large zeroed blocks lazily, and a search touches only the
     // pages it reaches. (Value-initialising it touched all of it: 23 ms on
     // the first query of a 1500 x 1000 planner.)
-    detail::ZeroedArray<NodeSearch> search;
+    SearchArray search;
     std::vector<ConeNode> cones;
     std::vector<std::uint32_t> free_cones;  // slots of cones already popped
     std::vector<detail::Cone> kids;

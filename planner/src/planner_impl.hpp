@@ -9,6 +9,9 @@
 #include <cstdint>
 #include <cstdlib>
 #include <new>
+#if defined(__linux__)
+#include <sys/mman.h>
+#endif
 #include <type_traits>
 #include <vector>
 
@@ -87,33 +90,50 @@ struct MinHeap {
   }
 };
 
-/// Radix heap of (key, id) for a search whose keys never fall below the last
-/// key popped (A* with a consistent heuristic): a push is an append, and an
-/// item moves between buckets at most a few times before it is popped. Keys
-/// are non-negative doubles, whose bit patterns order like the numbers; a key
-/// pushed below the last pop (by a rounding, never by more) counts as equal to
-/// it. Items of equal key pop last in, first out: deterministic.
 /// An array of n elements that start as all-zero bits, from calloc: the
 /// system hands out large zeroed blocks lazily, so creating one touches none
 /// of its pages, and its users only the pages they reach. (Value-initialised
 /// arrays per lattice point were most of a large map's build: a 1024 x 1024
 /// map's three came to 6 MB, some 1 500 page faults.) For element types
 /// whose all-zero bits are a valid value.
+///
+/// Or, with Pages::mapped_in, from the system at once with every page mapped
+/// (Linux: an anonymous mapping with MAP_POPULATE), for an array its users
+/// will touch nearly all of: one call maps them all, where touching them maps
+/// one page per fault, and a page first read and then written costs two (the
+/// shared zero page, then its copy). On this VM a fault cost 3.7-4.2 us, a
+/// read then a write 5.4-6.7 us, and a page mapped in at once 2.2-3.3 us
+/// (2026-12-24).
 template <class T>
 class ZeroedArray {
   static_assert(std::is_trivially_copyable_v<T>);
 
  public:
+  enum class Pages { lazy, mapped_in };
   ZeroedArray() = default;
   ZeroedArray(const ZeroedArray&) = delete;
   ZeroedArray& operator=(const ZeroedArray&) = delete;
-  ~ZeroedArray() { std::free(p_); }
+  ~ZeroedArray() { release(); }
   /// n zeroed elements in place of the old ones (thrown std::bad_alloc if not).
-  void reset(std::size_t n) {
-    std::free(p_);
-    p_ = n ? static_cast<T*>(std::calloc(n, sizeof(T))) : nullptr;
-    n_ = p_ ? n : 0;
-    if (n && !p_) throw std::bad_alloc();
+  void reset(std::size_t n, Pages pages = Pages::lazy) {
+    release();
+    if (n == 0) return;
+#if defined(__linux__)
+    if (pages == Pages::mapped_in) {
+      const std::size_t bytes = n * sizeof(T);
+      void* p = mmap(nullptr, bytes, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS | MAP_POPULATE, -1, 0);
+      if (p == MAP_FAILED) throw std::bad_alloc();
+      p_ = static_cast<T*>(p);
+      n_ = n;
+      mapped_bytes_ = bytes;
+      return;
+    }
+#else
+    (void)pages;
+#endif
+    p_ = static_cast<T*>(std::calloc(n, sizeof(T)));
+    if (!p_) throw std::bad_alloc();
+    n_ = n;
   }
   /// Every element back to zero bits (touches every page).
   void clear() { std::fill(p_, p_ + n_, T{}); }
@@ -122,10 +142,28 @@ class ZeroedArray {
   const T& operator[](std::size_t i) const { return p_[i]; }
 
  private:
+  void release() {
+#if defined(__linux__)
+    if (mapped_bytes_) munmap(p_, mapped_bytes_);
+    else std::free(p_);
+#else
+    std::free(p_);
+#endif
+    p_ = nullptr;
+    n_ = 0;
+    mapped_bytes_ = 0;
+  }
   T* p_ = nullptr;
   std::size_t n_ = 0;
+  std::size_t mapped_bytes_ = 0;  // from mmap (Pages::mapped_in), else 0: from calloc
 };
 
+/// Radix heap of (key, id) for a search whose keys never fall below the last
+/// key popped (A* with a consistent heuristic): a push is an append, and an
+/// item moves between buckets at most a few times before it is popped. Keys
+/// are non-negative doubles, whose bit patterns order like the numbers; a key
+/// pushed below the last pop (by a rounding, never by more) counts as equal to
+/// it. Items of equal key pop last in, first out: deterministic.
 class RadixHeap {
  public:
   struct Item {

@@ -110,6 +110,43 @@ void check_before_and_after_a_change(ap::Grid& g, dt::Occupancy& occ, std::mt199
   check("after a change");
 }
 
+TEST(Visibility, RunsAreEveryRowsMaximalFreeStretchesBuiltAndRefreshed) {
+  // A map built writes its runs in one pass, a refresh rewrites rows in
+  // place: either way a row's runs are its maximal stretches of free cells,
+  // left to right, [begin, end) in cell x, and every row's start in the
+  // flat array follows the one before (the rows after a refresh shift).
+  std::mt19937_64 rng(21);
+  auto stretches = [](const ap::Grid& g, int y) {
+    std::vector<std::pair<int, int>> out;
+    for (int x = 0; x < g.width();) {
+      if (g.blocked(x, y)) {
+        ++x;
+        continue;
+      }
+      const int begin = x;
+      while (x < g.width() && !g.blocked(x, y)) ++x;
+      out.emplace_back(begin, x);
+    }
+    return out;
+  };
+  for (auto [w, h] : {std::pair{1, 1}, std::pair{7, 3}, std::pair{80, 80}, std::pair{301, 40}}) {
+    for (double density : {0.0, 0.1, 0.5, 1.0}) {
+      ap::Grid g = reference::random_grid(rng, w, h, density);
+      for (bool squeeze : {false, true}) {
+        dt::Occupancy occ(g, squeeze);
+        check_before_and_after_a_change(g, occ, rng, std::min(h, 5), 3 * w, [&](const char* when) {
+          for (int y = 0; y < h; ++y) {
+            const auto runs = occ.runs(y);
+            std::vector<std::pair<int, int>> got;
+            for (const dt::Run& r : runs) got.emplace_back(r.begin, r.end);
+            ASSERT_EQ(got, stretches(g, y)) << w << " x " << h << " at " << density << ", " << when << ", row " << y;
+          }
+        });
+      }
+    }
+  }
+}
+
 TEST(Visibility, LineEndMatchesACellByCellWalk) {
   // How far one flies along a lattice line, by the rows' free bits: as a
   // walk cell by cell finds it (a piece passable while a cell beside it is

@@ -606,7 +606,7 @@ class FastPlanner final : public PlannerImpl {
             }
           };
           next.clear();
-          detail::cross_strip(occ_, pu, dir, j, c, corner, next, seen_in_row);
+          if (detail::cross_strip<false>(occ_, pu, dir, j, c, corner, next, seen_in_row)) continue;  // c goes on whole
           if (next.empty()) break;
           for (std::size_t i = next.size() - 1; i > 0; --i) stack.push_back({next[i], j + dir});
           c = next[0];
@@ -1054,18 +1054,19 @@ class FastPlanner final : public PlannerImpl {
     while (true) {
       if (!closed(search_(D_))) check_target(c, r, g);
       q_->kids.clear();
-      detail::cross_strip(occ_, r, c.dir, c.j, c.cone, corner, q_->kids);
+      // A cone that goes through the row whole is its own one child.
+      const bool whole = detail::cross_strip<false>(occ_, r, c.dir, c.j, c.cone, corner, q_->kids);
       const int nj = c.j + c.dir;
-      if (q_->kids.empty() || nj < 0 || nj >= H) return;
+      if ((!whole && q_->kids.empty()) || nj < 0 || nj >= H) return;
       const double Y = c.dir > 0 ? nj : nj + 1.0;
       const double h1 = std::abs(Y - r.y);
       const double top = heap_().empty() ? std::numeric_limits<double>::infinity() : heap_().top();
       const LineBound bound = line_bound(r, Y, c.dir);
-      if (q_->kids.size() == 1) {
-        const detail::Cone& k = q_->kids[0];
+      if (whole || q_->kids.size() == 1) {
+        const detail::Cone& k = whole ? c.cone : q_->kids[0];
         const double f = g + bound.through(r.x + k.lo_u * h1, r.x + k.hi_u * h1);
         if (f <= top && f < bound_) {  // it would be the next pop: no need to queue it
-          c.cone = k;
+          if (!whole) c.cone = k;
           c.j = nj;
           continue;
         }

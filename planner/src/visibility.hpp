@@ -205,8 +205,12 @@ struct Cone {
 /// calls seen(x0, x1) for each free run of the row that rays of c arriving at
 /// its near line enter: x0..x1 (cell units) holds every point of the row
 /// they reach there, also those of rays cut inside the row.
-template <class Corner, class Seen = std::nullptr_t>
-void cross_strip(const Occupancy& occ, Pt r, int dir, int j, const Cone& c, Corner& corner, std::vector<Cone>& out, Seen seen = nullptr);
+/// Returns whether c went through whole: through one run with free cells
+/// beyond both its sides, no corner on it, its one child c itself. That
+/// child is appended only if AppendWhole (a caller going on with c itself
+/// spares copying it out and back).
+template <bool AppendWhole = true, class Corner, class Seen = std::nullptr_t>
+bool cross_strip(const Occupancy& occ, Pt r, int dir, int j, const Cone& c, Corner& corner, std::vector<Cone>& out, Seen seen = nullptr);
 
 /// Walks the lattice line through r along +x (dir 1) or -x (dir -1) while it is
 /// passable, calling corner(X, Y) for the lattice points passed that touch an

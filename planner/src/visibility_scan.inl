@@ -34,8 +34,8 @@ inline bool cone_contains(const Cone& c, Slope s) {
 /// bend at is one of these (a corner strictly inside a cone has free cells on
 /// both sides of the ray through it), reported by the crossing of the row its
 /// obstacle cell lies in.
-template <class Corner, class Seen>
-void cross_strip(const Occupancy& occ, Pt r, int dir, int j, const Cone& c, Corner& corner, std::vector<Cone>& out, Seen seen) {
+template <bool AppendWhole, class Corner, class Seen>
+bool cross_strip(const Occupancy& occ, Pt r, int dir, int j, const Cone& c, Corner& corner, std::vector<Cone>& out, Seen seen) {
   const double ylo = dir > 0 ? std::max(r.y, static_cast<double>(j)) : std::min(r.y, static_cast<double>(j + 1));
   const double yhi = dir > 0 ? j + 1.0 : static_cast<double>(j);
   const double h0 = std::abs(ylo - r.y), h1 = std::abs(yhi - r.y);
@@ -59,8 +59,9 @@ void cross_strip(const Occupancy& occ, Pt r, int dir, int j, const Cone& c, Corn
   constexpr double kClear = 1e-6;
   if (h0 > 0 && it != runs.end() && it->begin < ext_lo - kClear && it->end > ext_hi + kClear) {
     if constexpr (!std::is_same_v<Seen, std::nullptr_t>) seen(ext_lo, ext_hi);
-    if (valid(c)) out.push_back(c);
-    return;
+    if (!valid(c)) return false;
+    if constexpr (AppendWhole) out.push_back(c);
+    return true;
   }
   const double xmax = h0 > 0 ? (c.hi.d > 0 ? ext_hi + 1e-7 : occ.width() + 1.0) : r.x;
   const int Ylo = static_cast<int>(ylo), Yhi = static_cast<int>(yhi);
@@ -117,7 +118,7 @@ void cross_strip(const Occupancy& occ, Pt r, int dir, int j, const Cone& c, Corn
     }
     out.push_back(k);
   }
-  if (occ.allow_squeeze() || out.size() == first) return;
+  if (occ.allow_squeeze() || out.size() == first) return false;
   // Without the squeeze a pinch point is an obstacle: cut its ray out.
   // The children lie left to right, one in each run the cone passed: one
   // look at the line's pinch bits tells whether any pinch lies under them,
@@ -125,7 +126,7 @@ void cross_strip(const Occupancy& occ, Pt r, int dir, int j, const Cone& c, Corn
   // map once went to copying the children and searching once for each).
   // (Every child's bounds have d = h1 > 0.)
   const double under_lo = r.x + out[first].lo_u * h1 - 1e-7, under_hi = r.x + out.back().hi_u * h1 + 1e-7;
-  if (!occ.any_pinch(Yhi, under_lo, under_hi)) return;
+  if (!occ.any_pinch(Yhi, under_lo, under_hi)) return false;
   const auto pinches = occ.pinches_on_line(Yhi);
   auto p = std::lower_bound(pinches.begin(), pinches.end(), under_lo, [](int px, double x) { return px < x; });
   thread_local std::vector<Cone> cut;
@@ -144,6 +145,7 @@ void cross_strip(const Occupancy& occ, Pt r, int dir, int j, const Cone& c, Corn
     }
     if (valid(k)) out.push_back(k);
   }
+  return false;
 }
 
 /// First strip a scan from r in direction dir crosses.

@@ -184,7 +184,7 @@ class FastPlanner final : public PlannerImpl {
     if (q.search.size() < n + 2) {
       // A search on a small map reaches nearly every page of its entries,
       // each first read and then written: those are mapped in at once (an
-      // 80 x 80 map's first query in a new process: 47 -> 33 page faults,
+      // 80 x 80 map's first query in a new process: 47 -> 34 page faults,
       // the 26 of its entries in one call). A larger map's search reaches a
       // part of them, which the system maps as it does.
       const bool small = (n + 2) * sizeof(NodeSearch) <= kMappedInSearchBytes;
@@ -1537,8 +1537,9 @@ class FastPlanner final : public PlannerImpl {
     // One entry per lattice point of the largest map planned on. Zeroed
     // memory is a valid "never reached", so it comes from calloc: the system
     // hands out large zeroed blocks lazily, and a search touches only the
-    // pages it reaches. (Value-initialising it touched all of it: 23 ms on
-    // the first query of a 1500 x 1000 planner.)
+    // pages it reaches (on a small map, mapped in at once: see plan).
+    // (Value-initialising it touched all of it: 23 ms on the first query of
+    // a 1500 x 1000 planner.)
     SearchArray search;
     std::vector<ConeNode> cones;
     std::vector<std::uint32_t> free_cones;  // slots of cones already popped

@@ -606,7 +606,7 @@ class FastPlanner final : public PlannerImpl {
             }
           };
           next.clear();
-          if (detail::cross_strip<false>(occ_, pu, dir, j, c, corner, next, seen_in_row)) continue;  // c goes on whole
+          if (detail::cross_strip(occ_, pu, dir, j, c, corner, next, seen_in_row)) continue;  // c goes on whole
           if (next.empty()) break;
           for (std::size_t i = next.size() - 1; i > 0; --i) stack.push_back({next[i], j + dir});
           c = next[0];
@@ -1055,7 +1055,7 @@ class FastPlanner final : public PlannerImpl {
       if (!closed(search_(D_))) check_target(c, r, g);
       q_->kids.clear();
       // A cone that goes through the row whole is its own one child.
-      const bool whole = detail::cross_strip<false>(occ_, r, c.dir, c.j, c.cone, corner, q_->kids);
+      const bool whole = detail::cross_strip(occ_, r, c.dir, c.j, c.cone, corner, q_->kids);
       const int nj = c.j + c.dir;
       if ((!whole && q_->kids.empty()) || nj < 0 || nj >= H) return;
       const double Y = c.dir > 0 ? nj : nj + 1.0;
@@ -1352,7 +1352,8 @@ class FastPlanner final : public PlannerImpl {
       cones.assign(1, detail::Cone{});
       for (int j = detail::first_strip(d_, dir); !cones.empty() && j >= 0 && j < H; j += dir) {
         next.clear();
-        for (const detail::Cone& c : cones) detail::cross_strip(occ_, d_, dir, j, c, take, next);
+        for (const detail::Cone& c : cones)
+          if (detail::cross_strip(occ_, d_, dir, j, c, take, next)) next.push_back(c);
         std::swap(cones, next);
       }
       if (d_.y == std::floor(d_.y)) detail::walk_line(occ_, d_, dir, take);

@@ -34,42 +34,36 @@ void Occupancy::refresh(const Grid& grid, int y0, int y1) {
     std::uint8_t* dst = &cells_[static_cast<std::size_t>(y + 1) * stride_ + 1];
     for (std::size_t x = 0; x < src.size(); ++x) dst[x] = src[x] != 0;
   }
-  if (runs_.empty() && y0 == 0 && y1 == h_ - 1) {
-    // A whole map, built: its runs go straight into the flat array, whose
-    // room for the most a map can hold is reserved, not touched. (Through
-    // the scratch below they were written twice, and the scratch grew by
-    // copies: 7 of an 80 x 80 map's 25 page faults in a new process.)
-    runs_.reserve(static_cast<std::size_t>(h_) * (static_cast<std::size_t>(w_) / 2 + 1) + 1);
-    for (int y = 0; y < h_; ++y) {
-      const std::size_t at = runs_.size();
-      row_begin_[static_cast<std::size_t>(y)] = static_cast<std::uint32_t>(at);
-      runs_.resize(at + static_cast<std::size_t>(w_) / 2 + 2);  // the most a row holds, and a spare slot
-      runs_.resize(at + scan_row(y, runs_.data() + at));
-    }
-    row_begin_[static_cast<std::size_t>(h_)] = static_cast<std::uint32_t>(runs_.size());
-    for (int Y = 0; Y <= h_; ++Y) rebuild_line(Y);
-    return;
-  }
   // The rows' new runs replace their old ones in the flat array; the rows
-  // after them shift if the count changed.
+  // after them shift if the count changed. A whole map's go straight into
+  // the flat array, whose room for the most a map can hold is reserved, not
+  // touched (through the scratch they were written twice, and the scratch
+  // grew by copies: 7 of an 80 x 80 map's 25 page faults in a new process).
+  const bool whole = y0 == 0 && y1 == h_ - 1;
   thread_local std::vector<Run> fresh;
-  fresh.clear();
+  std::vector<Run>& out = whole ? runs_ : fresh;
+  out.clear();
+  if (whole) runs_.reserve(static_cast<std::size_t>(h_) * (static_cast<std::size_t>(w_) / 2 + 1) + 1);
   std::vector<std::uint32_t> counts(static_cast<std::size_t>(y1 - y0 + 1));
   for (int y = y0; y <= y1; ++y) {
-    const std::size_t at = fresh.size();
-    fresh.resize(at + static_cast<std::size_t>(w_) / 2 + 2);  // the most a row holds, and a spare slot
-    counts[static_cast<std::size_t>(y - y0)] = scan_row(y, fresh.data() + at);
-    fresh.resize(at + counts[static_cast<std::size_t>(y - y0)]);
+    const std::size_t at = out.size();
+    out.resize(at + static_cast<std::size_t>(w_) / 2 + 2);  // the most a row holds, and a spare slot
+    counts[static_cast<std::size_t>(y - y0)] = scan_row(y, out.data() + at);
+    out.resize(at + counts[static_cast<std::size_t>(y - y0)]);
   }
-  const auto first = runs_.begin() + row_begin_[static_cast<std::size_t>(y0)];
-  const auto last = runs_.begin() + row_begin_[static_cast<std::size_t>(y1) + 1];
-  if (static_cast<std::size_t>(last - first) == fresh.size()) {
-    std::copy(fresh.begin(), fresh.end(), first);
+  if (whole) {
+    row_begin_[static_cast<std::size_t>(h_)] = static_cast<std::uint32_t>(runs_.size());
   } else {
-    const std::ptrdiff_t grow = static_cast<std::ptrdiff_t>(fresh.size()) - (last - first);
-    runs_.insert(runs_.erase(first, last), fresh.begin(), fresh.end());
-    for (std::size_t y = static_cast<std::size_t>(y1) + 1; y <= static_cast<std::size_t>(h_); ++y)
-      row_begin_[y] = static_cast<std::uint32_t>(static_cast<std::ptrdiff_t>(row_begin_[y]) + grow);
+    const auto first = runs_.begin() + row_begin_[static_cast<std::size_t>(y0)];
+    const auto last = runs_.begin() + row_begin_[static_cast<std::size_t>(y1) + 1];
+    if (static_cast<std::size_t>(last - first) == fresh.size()) {
+      std::copy(fresh.begin(), fresh.end(), first);
+    } else {
+      const std::ptrdiff_t grow = static_cast<std::ptrdiff_t>(fresh.size()) - (last - first);
+      runs_.insert(runs_.erase(first, last), fresh.begin(), fresh.end());
+      for (std::size_t y = static_cast<std::size_t>(y1) + 1; y <= static_cast<std::size_t>(h_); ++y)
+        row_begin_[y] = static_cast<std::uint32_t>(static_cast<std::ptrdiff_t>(row_begin_[y]) + grow);
+    }
   }
   for (int y = y0; y < y1; ++y)
     row_begin_[static_cast<std::size_t>(y) + 1] = row_begin_[static_cast<std::size_t>(y)] + counts[static_cast<std::size_t>(y - y0)];

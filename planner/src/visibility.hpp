@@ -207,9 +207,9 @@ struct Cone {
 /// they reach there, also those of rays cut inside the row.
 /// Returns whether c went through whole: through one run with free cells
 /// beyond both its sides, no corner on it, its one child c itself. That
-/// child is appended only if AppendWhole (a caller going on with c itself
-/// spares copying it out and back).
-template <bool AppendWhole = true, class Corner, class Seen = std::nullptr_t>
+/// child is not appended: the caller goes on with c (most crossings on open
+/// ground, and copying the cone out and back cost 7 % of a warm-up).
+template <class Corner, class Seen = std::nullptr_t>
 bool cross_strip(const Occupancy& occ, Pt r, int dir, int j, const Cone& c, Corner& corner, std::vector<Cone>& out, Seen seen = nullptr);
 
 /// Walks the lattice line through r along +x (dir 1) or -x (dir -1) while it is

@@ -34,7 +34,7 @@ inline bool cone_contains(const Cone& c, Slope s) {
 /// bend at is one of these (a corner strictly inside a cone has free cells on
 /// both sides of the ray through it), reported by the crossing of the row its
 /// obstacle cell lies in.
-template <bool AppendWhole, class Corner, class Seen>
+template <class Corner, class Seen>
 bool cross_strip(const Occupancy& occ, Pt r, int dir, int j, const Cone& c, Corner& corner, std::vector<Cone>& out, Seen seen) {
   const double ylo = dir > 0 ? std::max(r.y, static_cast<double>(j)) : std::min(r.y, static_cast<double>(j + 1));
   const double yhi = dir > 0 ? j + 1.0 : static_cast<double>(j);
@@ -59,9 +59,7 @@ bool cross_strip(const Occupancy& occ, Pt r, int dir, int j, const Cone& c, Corn
   constexpr double kClear = 1e-6;
   if (h0 > 0 && it != runs.end() && it->begin < ext_lo - kClear && it->end > ext_hi + kClear) {
     if constexpr (!std::is_same_v<Seen, std::nullptr_t>) seen(ext_lo, ext_hi);
-    if (!valid(c)) return false;
-    if constexpr (AppendWhole) out.push_back(c);
-    return true;
+    return valid(c);
   }
   const double xmax = h0 > 0 ? (c.hi.d > 0 ? ext_hi + 1e-7 : occ.width() + 1.0) : r.x;
   const int Ylo = static_cast<int>(ylo), Yhi = static_cast<int>(yhi);

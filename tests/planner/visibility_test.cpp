@@ -52,7 +52,8 @@ std::set<std::pair<int, int>> reported_corners(const dt::Occupancy& occ, dt::Pt 
     std::vector<dt::Cone> cones{dt::Cone{}}, next;
     for (int j = dt::first_strip(r, dir); !cones.empty() && j >= 0 && j < occ.height(); j += dir) {
       next.clear();
-      for (const dt::Cone& c : cones) dt::cross_strip(occ, r, dir, j, c, corner, next);
+      for (const dt::Cone& c : cones)
+        if (dt::cross_strip(occ, r, dir, j, c, corner, next)) next.push_back(c);
       std::swap(cones, next);
     }
     if (r.y == std::floor(r.y)) dt::walk_line(occ, r, dir, corner);

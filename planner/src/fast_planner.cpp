@@ -726,12 +726,8 @@ class FastPlanner final : public PlannerImpl {
   bool any_edge_in_wedge(std::uint32_t u, Pt from, Pt to, F&& f) const {
     const auto& e = lists_[list_of_[u]].edges;
     const WedgeKeys w(from, to);
-    auto first_at_least = [&](float a) {
-      return std::lower_bound(e.begin(), e.end(), a, [](const Edge& x, float v) { return x.key < v; });
-    };
-    auto first_above = [&](float a) {
-      return std::upper_bound(e.begin(), e.end(), a, [](float v, const Edge& x) { return v < x.key; });
-    };
+    auto first_at_least = [&](float a) { return first_edge_where(e.begin(), e.end(), [a](float k) { return k >= a; }); };
+    auto first_above = [&](float a) { return first_edge_where(e.begin(), e.end(), [a](float k) { return k > a; }); };
     auto run = [&](auto b, auto end) {
       for (; b != end; ++b)
         if (f(b->to & ~kDeadEnd, w.near_bound(b->key), (b->to & kDeadEnd) != 0, static_cast<std::size_t>(b - e.begin()))) return true;
@@ -740,6 +736,21 @@ class FastPlanner final : public PlannerImpl {
     if (!w.wraps()) return run(first_at_least(w.lo), first_above(w.hi));
     // The wedge wraps through +x.
     return run(first_at_least(w.lo < 0 ? w.lo + 4 : w.lo), e.end()) || run(e.begin(), first_above(w.hi >= 4 ? w.hi - 4 : w.hi));
+  }
+  // The first edge in [b, e) whose key passes `past` (false, then true,
+  // along the sorted keys), or e. A binary search whose steps depend on the
+  // list's length only, so that they compile to conditional moves: the
+  // branches of std::lower_bound are coin tosses, twice an expansion.
+  template <class E, class Past>
+  static const E* first_edge_where(const E* b, const E* e, Past past) {
+    auto n = static_cast<std::size_t>(e - b);
+    if (n == 0) return b;
+    while (n > 1) {
+      const std::size_t half = n / 2;
+      b = past(b[half - 1].key) ? b : b + half;
+      n -= half;
+    }
+    return past(b->key) ? b : b + 1;
   }
   // Every one of them: f(v, on_edge, dead_end, index).
   template <class F>

@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cstdint>
 #include <cstdlib>
+#include <limits>
 #include <new>
 #if defined(__linux__)
 #include <sys/mman.h>
@@ -171,7 +172,11 @@ class RadixHeap {
     std::uint32_t id;
   };
   void clear() {
-    for (std::uint64_t m = used_; m; m &= m - 1) buckets_[static_cast<std::size_t>(std::countr_zero(m))].clear();
+    for (std::uint64_t m = used_; m; m &= m - 1) {
+      const auto b = static_cast<std::size_t>(std::countr_zero(m));
+      buckets_[b].clear();
+      min_[b] = kEmpty;
+    }
     used_ = 0;
     last_ = 0;
     last_bits_ = 0;
@@ -180,8 +185,7 @@ class RadixHeap {
   void push(double key, std::uint32_t id) {
     if (!(key > last_)) key = last_;
     const std::size_t b = bucket_of(bits(key));
-    if (!(used_ >> b & 1) || key < min_[b]) min_[b] = key;
-    used_ |= std::uint64_t{1} << b;
+    lower_min(b, key);
     buckets_[b].push_back({key, id});
   }
   /// The least key (the heap must not be empty).
@@ -195,11 +199,11 @@ class RadixHeap {
       last_ = min_[i];
       last_bits_ = bits(last_);
       used_ &= ~(std::uint64_t{1} << i);
+      min_[i] = kEmpty;
       std::vector<Item>& from = buckets_[i];
       for (const Item& it : from) {
         const std::size_t b = bucket_of(bits(it.key));
-        if (!(used_ >> b & 1) || it.key < min_[b]) min_[b] = it.key;
-        used_ |= std::uint64_t{1} << b;
+        lower_min(b, it.key);
         buckets_[b].push_back(it);
       }
       from.clear();
@@ -207,16 +211,33 @@ class RadixHeap {
     std::vector<Item>& zero = buckets_[0];
     const Item it = zero.back();
     zero.pop_back();
-    if (zero.empty()) used_ &= ~std::uint64_t{1};
+    if (zero.empty()) {
+      used_ &= ~std::uint64_t{1};
+      min_[0] = kEmpty;
+    }
     return it;
   }
  private:
   static std::uint64_t bits(double k) { return std::bit_cast<std::uint64_t>(k); }
-  std::size_t bucket_of(std::uint64_t b) const {
-    return b == last_bits_ ? 0 : static_cast<std::size_t>(64 - std::countl_zero(b ^ last_bits_));
+  // The bucket of a key's bits: 0 for last_'s own (countl_zero(0) is 64).
+  // Here and in lower_min, selects rather than branches: whether a key
+  // lowers its bucket's least is a coin toss (a fifth of a warm query's
+  // mispredicted branches on random512-20-0 were the heap's).
+  std::size_t bucket_of(std::uint64_t b) const { return static_cast<std::size_t>(64 - std::countl_zero(b ^ last_bits_)); }
+  // Bucket b holds a key `key` from now on: its least key, and its bit.
+  // (An empty bucket's least is +infinity, so this is a minsd.)
+  void lower_min(std::size_t b, double key) {
+    min_[b] = std::min(min_[b], key);
+    used_ |= std::uint64_t{1} << b;
   }
+  static constexpr double kEmpty = std::numeric_limits<double>::infinity();
   std::array<std::vector<Item>, 65> buckets_;
-  std::array<double, 65> min_{};
+  std::array<double, 65> min_ = filled(kEmpty);  // per bucket, kEmpty while it is empty
+  static constexpr std::array<double, 65> filled(double v) {
+    std::array<double, 65> a{};
+    a.fill(v);
+    return a;
+  }
   std::uint64_t used_ = 0;  // bit b: bucket b holds items (buckets 0..63; 64 never occurs for keys >= 0)
   double last_ = 0;
   std::uint64_t last_bits_ = 0;

@@ -39,28 +39,37 @@ TEST(ZeroedArray, EitherWayOfGettingPagesGivesZeroedWritableElements) {
 
 TEST(RadixHeap, PopsInKeyOrderAndEqualKeysLastInFirstOut) {
   // Keys pushed never below the last popped (a consistent A*): pops come in
-  // key order; among equal keys the last pushed first.
+  // key order; among equal keys the last pushed first; top() is the least.
+  // Twice on one heap, cleared between with items in it (a search that
+  // reached D leaves some), as a planner's scratch heap is reused.
   std::mt19937_64 rng(3);
   std::uniform_real_distribution<double> step(0, 5);
   dt::RadixHeap h;
-  std::vector<std::pair<double, std::uint32_t>> pending;
-  double last = 0;
-  std::uint32_t id = 0;
-  for (int round = 0; round < 2000; ++round) {
-    for (int k = 0; k < 3; ++k) {
-      const double key = last + (rng() % 4 == 0 ? 0.0 : step(rng));
-      h.push(key, id);
-      pending.emplace_back(key, id++);
+  for (int search = 0; search < 2; ++search) {
+    h.clear();
+    ASSERT_TRUE(h.empty());
+    std::vector<std::pair<double, std::uint32_t>> pending;
+    // The second search's keys start above all of the first's, as a later
+    // query's may: nothing of the first may show through.
+    double last = search * 1e4;
+    std::uint32_t id = 0;
+    for (int round = 0; round < 2000; ++round) {
+      for (int k = 0; k < 3; ++k) {
+        const double key = last + (rng() % 4 == 0 ? 0.0 : step(rng));
+        h.push(key, id);
+        pending.emplace_back(key, id++);
+      }
+      // What must come out: the least key, the latest pushed among its equals.
+      auto best = pending.begin();
+      for (auto it = pending.begin(); it != pending.end(); ++it)
+        if (it->first < best->first || (it->first == best->first && it->second > best->second)) best = it;
+      ASSERT_EQ(h.top(), best->first) << "search " << search << " round " << round;
+      const auto [key, got] = h.pop();
+      ASSERT_EQ(got, best->second) << "search " << search << " round " << round;
+      ASSERT_EQ(key, best->first);
+      last = key;
+      pending.erase(best);
     }
-    const auto [key, got] = h.pop();
-    // What must come out: the least key, the latest pushed among its equals.
-    auto best = pending.begin();
-    for (auto it = pending.begin(); it != pending.end(); ++it)
-      if (it->first < best->first || (it->first == best->first && it->second > best->second)) best = it;
-    ASSERT_EQ(got, best->second) << "round " << round;
-    ASSERT_EQ(key, best->first);
-    last = key;
-    pending.erase(best);
   }
   while (!h.empty()) h.pop();
   EXPECT_TRUE(h.empty());

@@ -222,6 +222,12 @@ class FastPlanner final : public PlannerImpl {
         advance(c);
         continue;
       }
+      // Its list's line is asked for now, while its search entry is read
+      // and its wedge worked out (a cache miss at each corner expanded).
+      if (id < list_of_.raw.size()) {
+        const std::uint32_t slot = list_of_[id];
+        if (slot != kNoList) __builtin_prefetch(&lists_[slot]);
+      }
       NodeSearch& su = search_(id);
       if (closed(su)) continue;
       // Landmark bounds are looked up as a corner comes off the queue, not
@@ -369,6 +375,7 @@ class FastPlanner final : public PlannerImpl {
       const Pt pp = pos_or_s(search_(u).parent);
       const double gu = search_(u).g;
       const EdgeList& lu = lists_[list_of_[u]];
+      prefetch_edges(lu);
       const bool reach = reach_valid_ && !lu.reach.empty();
       // D in sight within the wedge, by the list's sight boxes (every list
       // has them, with a reach or without), before the segment's own test.
@@ -736,6 +743,16 @@ class FastPlanner final : public PlannerImpl {
     if (!w.wraps()) return run(first_at_least(w.lo), first_above(w.hi));
     // The wedge wraps through +x.
     return run(first_at_least(w.lo < 0 ? w.lo + 4 : w.lo), e.end()) || run(e.begin(), first_above(w.hi >= 4 ? w.hi - 4 : w.hi));
+  }
+  // Asks for the cache lines of l's first edges at once: the wedge's binary
+  // search would miss on them one after another (on a map whose lists
+  // outgrow the cache, its first probes were a quarter of a warm query).
+  template <class List>
+  static void prefetch_edges(const List& l) {
+    constexpr std::size_t kBytes = 8 * 64;  // 64 edges: a longer list's search reads only some of its lines
+    const auto* p = reinterpret_cast<const char*>(l.edges.begin());
+    const std::size_t n = std::min<std::size_t>(l.edges.size() * sizeof(Edge), kBytes);
+    for (std::size_t off = 0; off < n; off += 64) __builtin_prefetch(p + off);
   }
   // The first edge in [b, e) whose key passes `past` (false, then true,
   // along the sorted keys), or e. A binary search whose steps depend on the

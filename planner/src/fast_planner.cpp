@@ -13,6 +13,7 @@
 // only its free runs and corner lists, built in one pass and updated in place
 // when cells change; queries share nothing else.
 #include "planner_impl.hpp"
+#include "sorting_network.hpp"
 
 #include <algorithm>
 #include <atomic>
@@ -1432,14 +1433,15 @@ class FastPlanner final : public PlannerImpl {
   };
   // Sorts edges by key, then by node. A key is >= 0 (never -0: see diamond),
   // so its bits order as the float does, and one 64-bit compare takes the
-  // place of two float and integer ones: a third fewer mispredicted branches
-  // in the warm-up's sorts of some 20 edges each.
+  // place of two float and integer ones. The warm-up's lists of some 20
+  // edges go through a sorting network, whose branches do not depend on the
+  // keys (detail::sort_keys).
   static void sort_edges(Edge* first, Edge* last) {
     thread_local std::vector<std::uint64_t> keys;
     keys.resize(static_cast<std::size_t>(last - first));
     for (std::size_t i = 0; i < keys.size(); ++i)
       keys[i] = std::uint64_t{std::bit_cast<std::uint32_t>(first[i].key)} << 32 | first[i].to;
-    std::sort(keys.begin(), keys.end());
+    detail::sort_keys(keys.data(), keys.data() + keys.size());
     for (std::size_t i = 0; i < keys.size(); ++i)
       first[i] = {std::bit_cast<float>(static_cast<std::uint32_t>(keys[i] >> 32)), static_cast<std::uint32_t>(keys[i])};
   }

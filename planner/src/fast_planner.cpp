@@ -89,10 +89,25 @@ class FastPlanner final : public PlannerImpl {
     // Only when every list is new (a planner warmed up before any query).
     const bool half = todo.size() == live_nodes_;
     try {
-      for_chunks(todo.size(), threads, [&](std::size_t i0, std::size_t i1) {
-        for (std::size_t i = i0; i < i1; ++i) edges += scan_edges(todo[i], list_of_[todo[i]], half ? Scan::upper : Scan::whole);
-      });
-      if (half) edges += mirror_upper_edges(todo, threads);
+      if (half) {
+        // Each chunk's upper edges in one array (UpperEdges): the lists get
+        // their arrays once, mirrored edges and all.
+        UpperEdges upper;
+        upper.chunks.resize((todo.size() + kChunk - 1) / kChunk);
+        upper.at.resize(todo.size());
+        for_chunks(todo.size(), threads, [&](std::size_t i0, std::size_t i1) {
+          std::vector<Edge>& chunk = upper.chunks[i0 / kChunk];
+          for (std::size_t i = i0; i < i1; ++i) {
+            upper.at[i] = static_cast<std::uint32_t>(chunk.size());
+            scan_edges(todo[i], list_of_[todo[i]], Scan::upper, &chunk);
+          }
+        });
+        edges += mirror_upper_edges(todo, upper, threads);
+      } else {
+        for_chunks(todo.size(), threads, [&](std::size_t i0, std::size_t i1) {
+          for (std::size_t i = i0; i < i1; ++i) edges += scan_edges(todo[i], list_of_[todo[i]], Scan::whole);
+        });
+      }
     } catch (...) {  // std::bad_alloc
       // Lists half made would hide edges from searches: none of them stay,
       // and the planner goes on as a cold one.
@@ -283,6 +298,7 @@ class FastPlanner final : public PlannerImpl {
   }
 
  private:
+  struct Edge;  // (below, with the lists)
   static constexpr std::uint32_t kConeBit = 0x80000000u;
   // A search node of the cone kind: the rays `cone` from `root` that run free up
   // to the near line of strip j, about to cross it in direction dir.
@@ -450,43 +466,6 @@ class FastPlanner final : public PlannerImpl {
     else d = dx < 0 ? 2 - dy / (-dx - dy) : 3 + dx / (dx - dy);
     return static_cast<float>(d);
   }
-  // Adds to every list in `todo` the reverse of each edge the upper scans
-  // put into the others' lists (after scan_edges(Scan::upper) on each), and
-  // returns how many were added. The reversed edges of a list have keys of
-  // the lower half (>= 2), after its own: only they are sorted.
-  std::size_t mirror_upper_edges(const std::vector<std::uint32_t>& todo, unsigned threads) {
-    const std::size_t L = lists_.size();
-    std::vector<std::uint32_t> own(L, 0), extra(L, 0);
-    std::size_t added = 0;
-    for (std::uint32_t id : todo) {
-      const std::uint32_t slot = list_of_[id];
-      own[slot] = static_cast<std::uint32_t>(lists_[slot].edges.size());
-      for (const Edge& e : lists_[slot].edges) ++extra[list_of_[e.to]];
-      added += own[slot];
-    }
-    for (std::uint32_t id : todo) {
-      const std::uint32_t slot = list_of_[id];
-      lists_[slot].edges.resize(own[slot] + extra[slot]);
-      extra[slot] = own[slot];  // from here: where the next reversed edge goes
-    }
-    for (std::uint32_t id : todo) {
-      const std::uint32_t slot = list_of_[id];
-      const Pt pu = pos(id);
-      for (std::uint32_t j = 0; j < own[slot]; ++j) {
-        const std::uint32_t v = lists_[slot].edges[j].to, sv = list_of_[v];
-        const Pt pv = pos(v);
-        lists_[sv].edges[extra[sv]++] = {diamond(pu.x - pv.x, pu.y - pv.y), id};
-      }
-    }
-    for_chunks(todo.size(), threads, [&](std::size_t i0, std::size_t i1) {
-      for (std::size_t i = i0; i < i1; ++i) {
-        const std::uint32_t slot = list_of_[todo[i]];
-        auto& e = lists_[slot].edges;
-        sort_edges(e.begin() + own[slot], e.end());
-      }
-    });
-    return added;
-  }
   // Every corner u sees along a line tangent to the obstacles at both ends,
   // sorted by angle, and the box of cells the scan looked at (for changes).
   // Also the boxes of what u sees, for the reach (compute_reach): a query
@@ -519,8 +498,11 @@ class FastPlanner final : public PlannerImpl {
   // reaches the map's bottom (mirror_upper_edges adds the rest of the
   // edges). Scan::lower_sights then scans the rows below for the sights and
   // the box alone, keeping the edges.
+  // With `into`, the edges found are appended there (sorted), not put in
+  // the list: the half-plane warm-up gives each list its whole array once,
+  // with the mirrored edges (mirror_upper_edges).
   enum class Scan { whole, upper, lower_sights };
-  std::size_t scan_edges(std::uint32_t u, std::uint32_t slot, Scan what = Scan::whole) {
+  std::size_t scan_edges(std::uint32_t u, std::uint32_t slot, Scan what = Scan::whole, std::vector<Edge>* into = nullptr) {
     EdgeList& l = lists_[slot];
     const Pt pu = pos(u);
     const int W = occ_.width(), H = occ_.height();
@@ -648,6 +630,10 @@ class FastPlanner final : public PlannerImpl {
     }
     sort_edges(found.data(), found.data() + found.size());
     found.erase(std::unique(found.begin(), found.end(), [](const Edge& a, const Edge& b) { return a.to == b.to; }), found.end());
+    if (into) {
+      into->insert(into->end(), found.begin(), found.end());
+      return found.size();
+    }
     l.edges.assign(found.data(), found.data() + found.size());
     return l.edges.size();
   }
@@ -1431,6 +1417,66 @@ class FastPlanner final : public PlannerImpl {
     float key;  // direction from the node as a pseudo-angle (see diamond)
     std::uint32_t to;  // the node, and kDeadEnd
   };
+  // The edges the upper scans of a warm-up found, chunk by chunk (as
+  // for_chunks gave the lists out, kChunk at a time): todo[i]'s are
+  // chunks[i / kChunk] from at[i] to the next list's start (at[i + 1], or
+  // the chunk's end at a chunk's last list).
+  struct UpperEdges {
+    std::vector<std::vector<Edge>> chunks;
+    std::vector<std::uint32_t> at;
+    std::span<const Edge> of(std::size_t i) const {
+      const std::vector<Edge>& c = chunks[i / kChunk];
+      const std::size_t end = (i + 1) % kChunk == 0 || i + 1 == at.size() ? c.size() : at[i + 1];
+      return {c.data() + at[i], end - at[i]};
+    }
+  };
+  // Gives every list in `todo` its edges: those its upper scan found
+  // (`upper`, emptied on the way), then the reverse of each edge the
+  // others' upper scans put to it, and returns how many there are in all.
+  // The reversed edges of a list have keys of the lower half (>= 2), after
+  // its own: only they are sorted. Each list's array is made once, at its
+  // size, and a chunk's scratch goes once its lists have their edges (the
+  // peak is the lists' memory, as when each list grew in place).
+  std::size_t mirror_upper_edges(const std::vector<std::uint32_t>& todo, UpperEdges& upper, unsigned threads) {
+    const std::size_t L = lists_.size();
+    std::vector<std::uint32_t> own(L, 0), extra(L, 0);
+    std::size_t total = 0;
+    for (std::size_t i = 0; i < todo.size(); ++i) {
+      const std::span<const Edge> found = upper.of(i);
+      own[list_of_[todo[i]]] = static_cast<std::uint32_t>(found.size());
+      for (const Edge& e : found) ++extra[list_of_[e.to]];
+      total += 2 * found.size();
+    }
+    // Where each list's next reversed edge goes (a compact array: the
+    // scatter below reads it at random).
+    std::vector<Edge*> next(L, nullptr);
+    for (std::size_t i = 0; i < todo.size(); ++i) {
+      const std::uint32_t slot = list_of_[todo[i]];
+      auto& e = lists_[slot].edges;
+      const std::span<const Edge> found = upper.of(i);
+      e.resize(own[slot] + extra[slot]);
+      std::copy(found.begin(), found.end(), e.begin());
+      next[slot] = e.begin() + own[slot];
+      if ((i + 1) % kChunk == 0 || i + 1 == todo.size()) std::vector<Edge>().swap(upper.chunks[i / kChunk]);
+    }
+    for (const std::uint32_t id : todo) {
+      const EdgeList& l = lists_[list_of_[id]];
+      const Pt pu = pos(id);
+      for (std::uint32_t j = 0; j < own[list_of_[id]]; ++j) {
+        const std::uint32_t v = l.edges[j].to;
+        const Pt pv = pos(v);
+        *next[list_of_[v]]++ = {diamond(pu.x - pv.x, pu.y - pv.y), id};
+      }
+    }
+    for_chunks(todo.size(), threads, [&](std::size_t i0, std::size_t i1) {
+      for (std::size_t i = i0; i < i1; ++i) {
+        const std::uint32_t slot = list_of_[todo[i]];
+        auto& e = lists_[slot].edges;
+        sort_edges(e.begin() + own[slot], e.end());
+      }
+    });
+    return total;
+  }
   // Sorts edges by key, then by node. A key is >= 0 (never -0: see diamond),
   // so its bits order as the float does, and one 64-bit compare takes the
   // place of two float and integer ones. The warm-up's lists of some 20

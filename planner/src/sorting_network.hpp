@@ -3,8 +3,8 @@
 //
 // A warm-up sorts one short list of edges per corner and half-plane (on a
 // random 10 % 512 x 512 map 151 000 sorts of 18 keys on average, all of at
-// most 64). std::sort takes such lists by insertion sort, whose branches are
-// coin tosses: 29 mispredicted branches a sort, a fifth of the warm-up's. A
+// most 64). std::sort sorts such lists mostly by insertion sort, whose branches
+// are coin tosses: 29 mispredicted branches a sort, a fifth of the warm-up's. A
 // sorting network compares fixed pairs of places whatever the keys, each pair
 // by a compare and two conditional moves.
 

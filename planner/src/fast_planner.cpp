@@ -72,23 +72,27 @@ class FastPlanner final : public PlannerImpl {
     lists_.reserve(live_nodes_);  // one list per node: no slack from doubling
     boxes_.reserve(live_nodes_);
     // Slots first, in node order (so the lists sit where one thread would put
-    // them), then the scans, which write only their own slot.
+    // them), then the scans, which write only their own slot. A corner is in
+    // `todo` before it has a slot, so that a failure drops every slot taken:
+    // an empty list would tell a search the corner has no edges.
     std::vector<std::uint32_t> todo;
-    for (std::uint32_t id = 0; id < looked_.size(); ++id) {
-      if (!is_node(id)) continue;
-      looked_[id] = 1;
-      if (list_of_[id] == kNoList) {
-        take_slot(id);
-        todo.push_back(id);
-      }
-    }
     std::atomic<std::size_t> edges{0};
-    // A tangent edge is tangent at both ends, so v's scan finds u where u's
-    // finds v: each corner scans the upper half-plane (and its own line to
-    // +x) only, and every edge found is also added to the far end's list.
-    // Only when every list is new (a planner warmed up before any query).
-    const bool half = todo.size() == live_nodes_;
+    bool half = false;
     try {
+      for (std::uint32_t id = 0; id < looked_.size(); ++id) {
+        if (!is_node(id)) continue;
+        looked_[id] = 1;
+        if (list_of_[id] == kNoList) {
+          todo.push_back(id);
+          take_slot(id);
+        }
+      }
+      // A tangent edge is tangent at both ends, so v's scan finds u where
+      // u's finds v: each corner scans the upper half-plane (and its own line
+      // to +x) only, and every edge found is also added to the far end's
+      // list. Only when every list is new (a planner warmed up before any
+      // query).
+      half = todo.size() == live_nodes_;
       if (half) {
         // Each chunk's upper edges in one array (UpperEdges): the lists get
         // their arrays once, mirrored edges and all.
@@ -110,9 +114,14 @@ class FastPlanner final : public PlannerImpl {
       }
     } catch (...) {  // std::bad_alloc
       // Lists half made would hide edges from searches: none of them stay,
-      // and the planner goes on as a cold one.
-      edge_count_ += edges;
-      for (std::uint32_t id : todo) drop_edges(id);
+      // and the planner goes on as a cold one. The count takes what the
+      // lists hold (each was empty before), which drop_edges takes back: the
+      // mirror may have given some lists their arrays, the reversed edges
+      // not yet written, before it failed. No corner has flagged by these
+      // lists yet (flag_dead_ends comes after), so their edges are not read.
+      for (std::uint32_t id : todo)
+        if (list_of_[id] != kNoList) edge_count_ += lists_[list_of_[id]].edges.size();
+      for (std::uint32_t id : todo) drop_edges(id, Neighbours::keep);
       throw;
     }
     edge_count_ += edges;
@@ -339,14 +348,18 @@ class FastPlanner final : public PlannerImpl {
       for (int X = X0; X <= X1; ++X) n += is_node(static_cast<std::uint32_t>(lattice(X, Y)));
     return n;
   }
-  void drop_edges(std::uint32_t id) {
+  // Neighbours::keep: for a list no corner has flagged by (one a failed
+  // warm-up made), whose edges may not all be written yet.
+  enum class Neighbours { look_again, keep };
+  void drop_edges(std::uint32_t id, Neighbours neighbours = Neighbours::look_again) {
     if (list_of_[id] == kNoList) return;
     EdgeList& l = lists_[list_of_[id]];
     // Corners with an edge to this one may have flagged it a dead end by what
     // this list held: they look again (flag_dead_ends flags only edges whose
     // reverse is here).
-    for (const Edge& e : l.edges)
-      flagged_[e.to & ~kDeadEnd] = 0;
+    if (neighbours == Neighbours::look_again)
+      for (const Edge& e : l.edges)
+        flagged_[e.to & ~kDeadEnd] = 0;
     edge_count_ -= l.edges.size();
     l.edges.clear();
     l.reach.clear();
@@ -485,7 +498,12 @@ class FastPlanner final : public PlannerImpl {
     } else {
       slot = static_cast<std::uint32_t>(lists_.size());
       lists_.emplace_back();
-      boxes_.emplace_back();
+      try {
+        boxes_.emplace_back();
+      } catch (...) {  // std::bad_alloc: the two stay one per slot
+        lists_.pop_back();
+        throw;
+      }
     }
     list_of_.set(u, slot);
     lists_[slot].owner = u;

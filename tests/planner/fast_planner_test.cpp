@@ -1,12 +1,15 @@
 #include "autodrone/planner/planner.hpp"
+#include "failing_new.hpp"
 #include "reference.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <new>
 #include <random>
 
 namespace ap = autodrone::planner;
+
 
 TEST(FastPlanner, NodesAreConvexCornersOnly) {
   // A 2x2 block has 4 convex corners; the edge midpoints and its centre are not nodes.
@@ -62,6 +65,45 @@ TEST(FastPlanner, AWarmUpOnSeveralThreadsGivesTheSameAnswers) {
         EXPECT_EQ(x.expanded, y.expanded);  // the same lists, so the same search
       }
     }
+  }
+}
+
+// A warm-up that runs out of memory anywhere throws and leaves a planner
+// that answers every query as a fresh one does. One that fails making the
+// lists (the scans, the mirror, the sorts) keeps none of them and counts no
+// edge; one that fails after (the reach, the landmarks) keeps them all.
+TEST(FastPlanner, AWarmUpThatRunsOutOfMemoryLeavesAColdPlanner) {
+  std::mt19937_64 rng(12);
+  std::uniform_real_distribution<double> unit(0, 1);
+  const int w = 40, h = 30;
+  const ap::Grid grid = reference::random_grid(rng, w, h, 0.15);
+  std::vector<std::pair<ap::Vec2, ap::Vec2>> queries;
+  for (int q = 0; q < 20; ++q) queries.push_back({{unit(rng) * w, unit(rng) * h}, {std::floor(unit(rng) * (w + 1)), std::floor(unit(rng) * (h + 1))}});
+  for (bool squeeze : {true, false}) {
+    ap::Planner fresh(grid, {ap::Method::fast, squeeze});
+    std::vector<double> want;
+    for (const auto& [a, b] : queries) want.push_back(fresh.plan(a, b).length);
+    int failed = 0;
+    for (long k = 0;; k += 1 + k / 8) {
+      ap::Planner p(grid, {ap::Method::fast, squeeze});
+      test_support::fail_allocation_after(k);
+      bool threw = false;
+      try {
+        p.warm_up(1);
+      } catch (const std::bad_alloc&) {
+        threw = true;
+      }
+      test_support::fail_allocation_after(-1);
+      if (!threw) break;
+      ++failed;
+      const ap::PlannerStats st = p.stats();
+      ASSERT_TRUE(st.lists == 0 || st.lists == st.nodes) << st.lists << " of " << st.nodes << " lists, failing at allocation " << k << ", squeeze " << squeeze;
+      if (st.lists == 0) ASSERT_EQ(st.edges, 0u) << "failing at allocation " << k << ", squeeze " << squeeze;
+      else ASSERT_GT(st.edges, 0u);
+      for (std::size_t q = 0; q < queries.size(); ++q)
+        ASSERT_EQ(p.plan(queries[q].first, queries[q].second).length, want[q]) << "failing at allocation " << k << ", query " << q;
+    }
+    EXPECT_GT(failed, 20);  // the sweep reached far into the warm-up
   }
 }
 

@@ -18,6 +18,7 @@
 #include <algorithm>
 #include <atomic>
 #include <bit>
+#include <cassert>
 #include <cmath>
 #include <cstdlib>
 #include <exception>
@@ -33,6 +34,22 @@ namespace {
 
 using detail::Pt;
 
+// The number of set bits of x. Baseline x86-64 has no instruction for it:
+// std::popcount is then a call into libgcc, so it is counted here in a dozen
+// instructions. Where the build machine's CPU has popcnt, the planner is
+// built with it (AUTODRONE_POPCNT in planner/CMakeLists.txt), as these
+// counts lie on a search's critical path.
+inline std::uint32_t popcount64(std::uint64_t x) {
+#if defined(__x86_64__) && !defined(__POPCNT__)
+  x -= (x >> 1) & 0x5555555555555555ull;
+  x = (x & 0x3333333333333333ull) + ((x >> 2) & 0x3333333333333333ull);
+  x = (x + (x >> 4)) & 0x0f0f0f0f0f0f0f0full;
+  return static_cast<std::uint32_t>((x * 0x0101010101010101ull) >> 56);
+#else
+  return static_cast<std::uint32_t>(std::popcount(x));
+#endif
+}
+
 class FastPlanner final : public PlannerImpl {
  public:
   // A node is named by its lattice index Y * (W + 1) + X, so a map's node data
@@ -47,7 +64,9 @@ class FastPlanner final : public PlannerImpl {
     looked_.reset(points);
     list_of_.reset(points);
     flagged_.reset(points);
-    live_nodes_ = count_nodes(0, 0, occ_.width(), occ_.height());
+    node_rank_.resize((points + 2 + 63) / 64);
+    rank_nodes(0, points + 2);
+    live_nodes_ = node_rank(static_cast<std::uint32_t>(points));  // the nodes before S
     const std::uint64_t w1 = static_cast<std::uint64_t>(occ_.width()) + 1;
     row_shift_ = 31 + static_cast<int>(std::bit_width(w1 - 1));
     row_magic_ = ((std::uint64_t{1} << row_shift_) + w1 - 1) / w1;
@@ -187,6 +206,7 @@ class FastPlanner final : public PlannerImpl {
     live_nodes_ -= count_nodes(X0, Y0, X1, Y1);
     occ_.refresh(grid, y0, y1);
     live_nodes_ += count_nodes(X0, Y0, X1, Y1);
+    rank_nodes(lattice(X0, Y0), lattice(X1, Y1) + 1);
     // A reach depends on edges anywhere down its tree: void until the next
     // warm_up, or until a cold planner's lists have doubled again.
     reach_valid_ = false;
@@ -206,14 +226,15 @@ class FastPlanner final : public PlannerImpl {
     dprobe_ = Reach::probe(d);
     Scratch& q = scratch();
     q_ = &q;
-    if (q.search.size() < n + 2) {
+    if (q.search.size() < live_nodes_ + 2) {
       // A search on a small map reaches nearly every page of its entries,
       // each first read and then written: those are mapped in at once (an
       // 80 x 80 map's first query in a new process: 47 -> 34 page faults,
-      // the 26 of its entries in one call). A larger map's search reaches a
-      // part of them, which the system maps as it does.
-      const bool small = (n + 2) * sizeof(NodeSearch) <= kMappedInSearchBytes;
-      q.search.reset(n + 2, small ? SearchArray::Pages::mapped_in : SearchArray::Pages::lazy);
+      // the 26 of its entries in one call; 12 since they are per node). A
+      // larger map's search reaches a part of them, which the system maps
+      // as it does.
+      const bool small = (live_nodes_ + 2) * sizeof(NodeSearch) <= kMappedInSearchBytes;
+      q.search.reset(live_nodes_ + 2, small ? SearchArray::Pages::mapped_in : SearchArray::Pages::lazy);
     }
     if (++q.query == kMaxQuery) {  // stamps would wrap: forget them all
       q.search.clear();
@@ -336,11 +357,48 @@ class FastPlanner final : public PlannerImpl {
   // A convex corner (one of the four cells blocked) or, with the squeeze, a
   // pinch: a table over the four-cell mask, since a random map makes this
   // branch unpredictable at every lattice point.
-  bool is_node(std::uint32_t v) const {
+  bool is_node(std::uint32_t v) const { return (node_masks() >> quad(v)) & 1u; }
+  // Bit m set: a lattice point of four-cell mask m is a node.
+  std::uint16_t node_masks() const {
     constexpr std::uint16_t convex = 1u << detail::kQ0 | 1u << detail::kQ1 | 1u << detail::kQ2 | 1u << detail::kQ3;
     constexpr std::uint16_t pinch = 1u << (detail::kQ0 | detail::kQ2) | 1u << (detail::kQ1 | detail::kQ3);
-    const std::uint16_t nodes = occ_.allow_squeeze() ? convex | pinch : convex;
-    return (nodes >> quad(v)) & 1u;
+    return occ_.allow_squeeze() ? convex | pinch : convex;
+  }
+  // Search entries are one per node (S and D last), not per lattice point:
+  // a node's entry is its rank among the nodes, from one bit per lattice
+  // point and the count before each word of 64. A random 20 % map has a node
+  // at 45 % of its lattice points, a map of rooms at a few per cent: a search
+  // touches that many fewer pages (an 80 x 80 map's first query in a new
+  // process: 26 -> 12) and cache lines. Bits S_ and D_ (past the lattice) are
+  // always set, so they rank live_nodes_ and live_nodes_ + 1.
+  struct RankWord {
+    std::uint64_t bits = 0;
+    std::uint64_t before = 0;  // nodes in the words before this one
+  };
+  // Rank of node v (v must be a node, S_ or D_: another point shares the
+  // next node's entry).
+  std::uint32_t node_rank(std::uint32_t v) const {
+    const RankWord& w = node_rank_[v >> 6];
+    return static_cast<std::uint32_t>(w.before) + popcount64(w.bits & ((std::uint64_t{1} << (v & 63)) - 1));
+  }
+  // The bits of lattice ids [v0, v1) from the map as it is now, then every
+  // word's count from v0's on.
+  void rank_nodes(std::size_t v0, std::size_t v1) {
+    const std::size_t points = looked_.size();
+    const std::uint16_t nodes = node_masks();
+    for (std::size_t k = v0 >> 6; k <= (v1 - 1) >> 6; ++k) {
+      std::uint64_t bits = 0;
+      const std::size_t end = std::min<std::size_t>(64, points - std::min(points, 64 * k));
+      for (std::size_t b = 0; b < end; ++b) bits |= std::uint64_t{(nodes >> occ_.quad_mask_at(64 * k + b)) & 1u} << b;
+      for (std::size_t b = end; b < 64; ++b)
+        if (64 * k + b < points + 2) bits |= std::uint64_t{1} << b;
+      node_rank_[k].bits = bits;
+    }
+    std::uint64_t before = (v0 >> 6) == 0 ? 0 : node_rank_[(v0 >> 6) - 1].before + popcount64(node_rank_[(v0 >> 6) - 1].bits);
+    for (std::size_t k = v0 >> 6; k < node_rank_.size(); ++k) {
+      node_rank_[k].before = before;
+      before += popcount64(node_rank_[k].bits);
+    }
   }
   std::size_t count_nodes(int X0, int Y0, int X1, int Y1) const {
     std::size_t n = 0;
@@ -1610,6 +1668,7 @@ class FastPlanner final : public PlannerImpl {
   std::vector<Box> boxes_;  // per list: the cells its scan looked at (for changes)
   std::vector<std::uint32_t> free_lists_;
   std::size_t edge_count_ = 0;
+  std::vector<RankWord> node_rank_;  // per 64 lattice ids (S_ and D_ included): see node_rank
   bool reach_valid_ = false;  // every list's reach is up to date
   std::size_t lists_at_reach_ = 0;  // lists held when the reach was last computed
   std::size_t bounded_ = 0;         // edges the last compute_reach bounded
@@ -1627,9 +1686,9 @@ class FastPlanner final : public PlannerImpl {
     std::uint32_t stamp = 0;  // 2 * query once g is set, + 1 once expanded
   };
   using SearchArray = detail::ZeroedArray<NodeSearch>;
-  static constexpr std::size_t kMappedInSearchBytes = 256 * 1024;  // a map of up to ~128 x 128 cells
+  static constexpr std::size_t kMappedInSearchBytes = 256 * 1024;  // 16 384 nodes: a random 20 % map of ~190 x 190 cells
   struct Scratch {
-    // One entry per lattice point of the largest map planned on. Zeroed
+    // One entry per node of the largest map planned on. Zeroed
     // memory is a valid "never reached", so it comes from calloc: the system
     // hands out large zeroed blocks lazily, and a search touches only the
     // pages it reaches (on a small map, mapped in at once: see plan).
@@ -1648,7 +1707,10 @@ class FastPlanner final : public PlannerImpl {
     thread_local Scratch s;
     return s;
   }
-  NodeSearch& search_(std::uint32_t v) { return q_->search[v]; }
+  NodeSearch& search_(std::uint32_t v) {
+    assert(v >= looked_.size() || is_node(v));
+    return q_->search[node_rank(v)];
+  }
   detail::RadixHeap& heap_() { return q_->heap; }
   bool closed(const NodeSearch& n) const { return n.stamp == 2 * query_ + 1; }
   Scratch* q_ = nullptr;

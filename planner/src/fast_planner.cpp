@@ -62,8 +62,6 @@ class FastPlanner final : public PlannerImpl {
       throw MapError("map of " + std::to_string(occ_.width()) + " x " + std::to_string(occ_.height()) +
                      " cells is too large for the fast method (at most 2^31 cell corners)");
     looked_.reset(points);
-    list_of_.reset(points);
-    flagged_.reset(points);
     node_rank_.resize((points + 2 + 63) / 64);
     rank_nodes(0, points + 2);
     live_nodes_ = node_rank(static_cast<std::uint32_t>(points));  // the nodes before S
@@ -547,8 +545,20 @@ class FastPlanner final : public PlannerImpl {
     take_slot(u);
     edge_count_ += scan_edges(u, list_of_[u]);
   }
+  // The list index and the dead-end flags, made with the first list slot:
+  // until then a read of the index finds no list, and the flags are read
+  // only for corners with lists. So a planner that answers one query (the
+  // simulation's window planners, a first query in a new process) makes
+  // neither, where calloc cleared them page by page from the heap's top (an
+  // 80 x 80 map: 8 of its build's 22 page faults). A corner with a list
+  // implies both are made: take_slot calls this first.
+  void index_lists() {
+    if (list_of_.raw.size() == 0) list_of_.reset(looked_.size());
+    if (flagged_.size() == 0) flagged_.reset(looked_.size());
+  }
   // A list slot for u's edges (empty until scan_edges fills it).
   void take_slot(std::uint32_t u) {
+    index_lists();
     std::uint32_t slot;
     if (!free_lists_.empty()) {
       slot = free_lists_.back();
@@ -1652,17 +1662,19 @@ class FastPlanner final : public PlannerImpl {
   static constexpr std::uint32_t kDeadEnd = 0x80000000u;
   static constexpr std::uint32_t kNoList = 0xffffffffu;
   // Per lattice point: index into lists_, or kNoList. Stored inverted, so that
-  // the zeroed start is "no list" and a build touches none of it.
+  // the zeroed start is "no list". Empty until index_lists.
   struct ListIndex {
     detail::ZeroedArray<std::uint32_t> raw;
     void reset(std::size_t n) { raw.reset(n); }
-    std::uint32_t operator[](std::size_t i) const { return ~raw[i]; }
+    // (Before index_lists made it: no corner has a list.)
+    std::uint32_t operator[](std::size_t i) const { return raw.size() ? ~raw[i] : kNoList; }
     void set(std::size_t i, std::uint32_t slot) { raw[i] = ~slot; }
   };
   detail::ZeroedArray<std::uint8_t> looked_;  // expanded at least once (any query)
   ListIndex list_of_;
   // Per lattice point: its list's kDeadEnd bits are up to date. A byte array
   // apart from the lists, as dropping a list clears it for every neighbour.
+  // Empty until index_lists.
   detail::ZeroedArray<std::uint8_t> flagged_;
   std::vector<EdgeList> lists_;
   std::vector<Box> boxes_;  // per list: the cells its scan looked at (for changes)

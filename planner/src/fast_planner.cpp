@@ -201,10 +201,9 @@ class FastPlanner final : public PlannerImpl {
       }
       drop_edges(u);
     }
-    live_nodes_ -= count_nodes(X0, Y0, X1, Y1);
     occ_.refresh(grid, y0, y1);
-    live_nodes_ += count_nodes(X0, Y0, X1, Y1);
     rank_nodes(lattice(X0, Y0), lattice(X1, Y1) + 1);
+    live_nodes_ = node_rank(static_cast<std::uint32_t>(looked_.size()));  // the nodes before S
     // A reach depends on edges anywhere down its tree: void until the next
     // warm_up, or until a cold planner's lists have doubled again.
     reach_valid_ = false;
@@ -397,12 +396,6 @@ class FastPlanner final : public PlannerImpl {
       node_rank_[k].before = before;
       before += popcount64(node_rank_[k].bits);
     }
-  }
-  std::size_t count_nodes(int X0, int Y0, int X1, int Y1) const {
-    std::size_t n = 0;
-    for (int Y = Y0; Y <= Y1; ++Y)
-      for (int X = X0; X <= X1; ++X) n += is_node(static_cast<std::uint32_t>(lattice(X, Y)));
-    return n;
   }
   // Neighbours::keep: for a list no corner has flagged by (one a failed
   // warm-up made), whose edges may not all be written yet.

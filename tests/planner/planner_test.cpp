@@ -277,6 +277,9 @@ TEST(PlannerUpdate, AColdPlannerAfterChangesAnswersAsARebuild) {
       planner.update(changes);
       for (const auto& c : changes) grid.set(c.cell.x, c.cell.y, c.blocked, c.height_m);
       ap::Planner fresh(grid, {ap::Method::fast, squeeze});
+      // The nodes are counted afresh around the change (the search's entries
+      // are per node, sized by that count).
+      ASSERT_EQ(planner.stats().nodes, fresh.stats().nodes) << "map " << m << " round " << round;
       for (int q = 0; q < 20; ++q) {
         const ap::Vec2 s = random_point(rng, w, h), d = random_point(rng, w, h);
         const ap::PlanResult a = planner.plan(s, d), b = fresh.plan(s, d);

@@ -142,6 +142,16 @@ class FastPlanner final : public PlannerImpl {
       throw;
     }
     edge_count_ += edges;
+    // A planner warmed up before any query took its slots in node order, one
+    // per node: each list sits at its node's rank, which a search computes
+    // anyway for the node's entry. It then skips the list index (4 bytes a
+    // lattice point, 1 MB on 512 x 512, a cache miss at each corner
+    // expanded). Any later slot or change ends it (a warm-up with nothing
+    // to do leaves it as it was).
+    if (half) {
+      slots_by_rank_ = free_lists_.empty();
+      for (std::size_t i = 0; slots_by_rank_ && i < todo.size(); ++i) slots_by_rank_ = list_of_[todo[i]] == i && node_rank(todo[i]) == i;
+    }
     // The reach and the dead-end marks where ways between nearby corners
     // detour. On open random ground the reach bounds 1-3 % of the edges
     // (nearly all lie on through routes) and few edges end in a dead end:
@@ -178,6 +188,7 @@ class FastPlanner final : public PlannerImpl {
   }
 
   void changed(const Grid& grid, int x0, int y0, int x1, int y1) override {
+    slots_by_rank_ = false;
     const int W = occ_.width(), H = occ_.height();
     const int X0 = std::max(0, x0), Y0 = std::max(0, y0), X1 = std::min(W, x1 + 1), Y1 = std::min(H, y1 + 1);
     // Every cached scan that looked at the changed area is stale: one pass
@@ -267,8 +278,8 @@ class FastPlanner final : public PlannerImpl {
       }
       // Its list's line is asked for now, while its search entry is read
       // and its wedge worked out (a cache miss at each corner expanded).
-      if (id < list_of_.raw.size()) {
-        const std::uint32_t slot = list_of_[id];
+      if (id < looked_.size()) {
+        const std::uint32_t slot = slot_of(id);
         if (slot != kNoList) __builtin_prefetch(&lists_[slot]);
       }
       NodeSearch& su = search_(id);
@@ -402,6 +413,7 @@ class FastPlanner final : public PlannerImpl {
   enum class Neighbours { look_again, keep };
   void drop_edges(std::uint32_t id, Neighbours neighbours = Neighbours::look_again) {
     if (list_of_[id] == kNoList) return;
+    slots_by_rank_ = false;
     EdgeList& l = lists_[list_of_[id]];
     // Corners with an edge to this one may have flagged it a dead end by what
     // this list held: they look again (flag_dead_ends flags only edges whose
@@ -442,18 +454,20 @@ class FastPlanner final : public PlannerImpl {
     Pt from{1, 0}, to{1, 0};
     const bool all = u == S_;
     if (!all) taut_wedge(u, pos_or_s(search_(u).parent), pu, from, to);
-    if (!all && looked_[u] && (list_of_[u] != kNoList || !stop_caching_)) {
-      if (list_of_[u] == kNoList) build_edges(u);
+    // (A planner warmed up before any query has a list for every node, at
+    // its rank: neither looked_ nor the list index is read.)
+    if (!all && (slots_by_rank_ || (looked_[u] && (list_of_[u] != kNoList || !stop_caching_)))) {
+      if (!slots_by_rank_ && list_of_[u] == kNoList) build_edges(u);
       // Dead ends are marked once every neighbour has a list, warmed up or
       // not; the marks are kept current after changes. (In cold planners too,
       // since 2026-12-18: cold queries on CatwalkAlley -25 %, 16room_000
       // -12 %, maze_000 -10 %, random512-20-0 +20 %.) Not where a warm-up
       // found open ground.
-      if (!flagged_[u] && !dead_ends_off_) flag_dead_ends(u);
-      const bool marked = flagged_[u] != 0 && !dead_ends_off_;  // the kDeadEnd bits are current
+      if (!dead_ends_off_ && !flagged_[u]) flag_dead_ends(u);
+      const bool marked = !dead_ends_off_ && flagged_[u] != 0;  // the kDeadEnd bits are current
       const Pt pp = pos_or_s(search_(u).parent);
       const double gu = search_(u).g;
-      const EdgeList& lu = lists_[list_of_[u]];
+      const EdgeList& lu = lists_[slot_of(u)];
       prefetch_edges(lu);
       const bool reach = reach_valid_ && !lu.reach.empty();
       // D in sight within the wedge, by the list's sight boxes (every list
@@ -551,6 +565,7 @@ class FastPlanner final : public PlannerImpl {
   }
   // A list slot for u's edges (empty until scan_edges fills it).
   void take_slot(std::uint32_t u) {
+    slots_by_rank_ = false;
     index_lists();
     std::uint32_t slot;
     if (!free_lists_.empty()) {
@@ -797,7 +812,7 @@ class FastPlanner final : public PlannerImpl {
   // tautness exactly (every direction strictly inside is taut).
   template <class F>
   bool any_edge_in_wedge(std::uint32_t u, Pt from, Pt to, F&& f) const {
-    const auto& e = lists_[list_of_[u]].edges;
+    const auto& e = lists_[slot_of(u)].edges;
     const WedgeKeys w(from, to);
     auto first_at_least = [&](float a) { return first_edge_where(e.begin(), e.end(), [a](float k) { return k >= a; }); };
     auto first_above = [&](float a) { return first_edge_where(e.begin(), e.end(), [a](float k) { return k > a; }); };
@@ -1675,6 +1690,9 @@ class FastPlanner final : public PlannerImpl {
   std::size_t edge_count_ = 0;
   std::vector<RankWord> node_rank_;  // per 64 lattice ids (S_ and D_ included): see node_rank
   bool reach_valid_ = false;  // every list's reach is up to date
+  bool slots_by_rank_ = false;  // node v's list is in slot node_rank(v), for every node (see warm_up)
+  // Node u's list slot, or kNoList.
+  std::uint32_t slot_of(std::uint32_t u) const { return slots_by_rank_ ? node_rank(u) : list_of_[u]; }
   std::size_t lists_at_reach_ = 0;  // lists held when the reach was last computed
   std::size_t bounded_ = 0;         // edges the last compute_reach bounded
   bool cold_reach_off_ = false;

@@ -281,6 +281,38 @@ TEST(FastPlanner, AWarmedUpPlannerOnOpenGroundAnswersAsARebuildAfterChanges) {
   }
 }
 
+TEST(FastPlanner, AWarmUpAfterEveryListWasDroppedAnswersAsAFreshPlanner) {
+  // A warm-up before any query gives each node the list slot of its rank,
+  // and its searches then find lists by rank. A warm-up after a change
+  // that dropped every list takes the freed slots in another order: its
+  // searches must use the list index.
+  std::mt19937_64 rng(61);
+  std::uniform_real_distribution<double> unit(0, 1);
+  for (bool squeeze : {true, false}) {
+    ap::Grid grid = reference::random_grid(rng, 40, 30, 0.15);
+    ap::Planner warm(grid, {ap::Method::fast, squeeze});
+    warm.warm_up();
+    // Two corner cells: a change whose box spans the map, so every list goes.
+    const std::vector<ap::CellChange> changes{{{0, 0}, !grid.blocked(0, 0), 1e9}, {{39, 29}, !grid.blocked(39, 29), 1e9}};
+    warm.update(changes);
+    for (const auto& c : changes) grid.set(c.cell.x, c.cell.y, c.blocked, c.height_m);
+    ASSERT_EQ(warm.stats().lists, 0u);
+    warm.warm_up();
+    ASSERT_EQ(warm.stats().lists, warm.stats().nodes);
+    ap::Planner fresh(grid, {ap::Method::fast, squeeze});
+    int compared = 0;
+    for (int q = 0; q < 200; ++q) {
+      const ap::Vec2 a(unit(rng) * 40, unit(rng) * 30), b(std::floor(unit(rng) * 41), std::floor(unit(rng) * 31));
+      const ap::PlanResult got = warm.plan(a, b), want = fresh.plan(a, b);
+      ASSERT_EQ(got.status, want.status) << "query " << q;
+      if (!want.found()) continue;
+      ASSERT_NEAR(got.length, want.length, 1e-9) << "query " << q << (squeeze ? " squeeze" : " no squeeze");
+      ++compared;
+    }
+    EXPECT_GT(compared, 100);
+  }
+}
+
 TEST(FastPlanner, AChangeOnOpenGroundKeepsTheListsOfCornersThatDoNotSeeIt) {
   // A warmed-up list on open ground has no box below its corner until a
   // change below it scans its lower half. A cell blocked near the bottom of

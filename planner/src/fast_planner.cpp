@@ -21,6 +21,7 @@
 #include <cassert>
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
 #include <exception>
 #include <mutex>
 #include <new>
@@ -389,15 +390,37 @@ class FastPlanner final : public PlannerImpl {
     const RankWord& w = node_rank_[v >> 6];
     return static_cast<std::uint32_t>(w.before) + popcount64(w.bits & ((std::uint64_t{1} << (v & 63)) - 1));
   }
+  // Bit b set: lattice point b of the 64 whose quad masks start at m is a
+  // node. The same test as is_node, written as compares (which the compiler
+  // does 16 points at a time) and a multiply that gathers eight flag bytes
+  // into a byte: a table look-up per point was a sixth of an 80 x 80 map's
+  // build (65 k of 413 k instructions).
+  std::uint64_t node_bits64(const std::uint8_t* m) const {
+    const std::uint8_t pinch = occ_.allow_squeeze() ? 1 : 0;
+    std::uint8_t flag[64];
+    for (int b = 0; b < 64; ++b) {
+      const std::uint8_t q = m[b];
+      const bool convex = q == detail::kQ0 || q == detail::kQ1 || q == detail::kQ2 || q == detail::kQ3;
+      const bool diagonal = q == (detail::kQ0 | detail::kQ2) || q == (detail::kQ1 | detail::kQ3);
+      flag[b] = static_cast<std::uint8_t>(convex | (diagonal & pinch));
+    }
+    std::uint64_t bits = 0;
+    for (int g = 0; g < 8; ++g) {
+      std::uint64_t w;
+      std::memcpy(&w, flag + 8 * g, 8);
+      bits |= ((w * 0x0102040810204080ull) >> 56) << (8 * g);  // byte i's 0 or 1 to bit i
+    }
+    return bits;
+  }
   // The bits of lattice ids [v0, v1) from the map as it is now, then every
   // word's count from v0's on.
   void rank_nodes(std::size_t v0, std::size_t v1) {
     const std::size_t points = looked_.size();
     const std::uint16_t nodes = node_masks();
     for (std::size_t k = v0 >> 6; k <= (v1 - 1) >> 6; ++k) {
-      std::uint64_t bits = 0;
       const std::size_t end = std::min<std::size_t>(64, points - std::min(points, 64 * k));
-      for (std::size_t b = 0; b < end; ++b) bits |= std::uint64_t{(nodes >> occ_.quad_mask_at(64 * k + b)) & 1u} << b;
+      std::uint64_t bits = end == 64 ? node_bits64(occ_.quad_masks() + 64 * k) : 0;
+      for (std::size_t b = end == 64 ? 64 : 0; b < end; ++b) bits |= std::uint64_t{(nodes >> occ_.quad_mask_at(64 * k + b)) & 1u} << b;
       for (std::size_t b = end; b < 64; ++b)
         if (64 * k + b < points + 2) bits |= std::uint64_t{1} << b;
       node_rank_[k].bits = bits;

@@ -52,6 +52,8 @@ class Occupancy {
   }
   /// quad_mask(X, Y) by lattice index Y * (width + 1) + X.
   std::uint8_t quad_mask_at(std::size_t lattice) const { return masks_[lattice]; }
+  /// The quad masks of every lattice point, in lattice order ((W + 1) x (H + 1) bytes).
+  const std::uint8_t* quad_masks() const { return masks_.data(); }
   /// Blocked cells touch only diagonally at (X, Y).
   bool is_pinch(int X, int Y) const {
     std::uint8_t m = quad_mask(X, Y);

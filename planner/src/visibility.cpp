@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <bit>
 #include <cmath>
+#include <cstring>
 
 namespace autodrone::planner::detail {
 
@@ -71,47 +72,63 @@ void Occupancy::refresh(const Grid& grid, int y0, int y1) {
 }
 
 std::uint32_t Occupancy::scan_row(int row, Run* runs) {
-  // A run starts at a free cell after a blocked one and ends at a blocked cell
-  // after a free one; the padded border makes both exist. Branch-free: a random
-  // map makes every such branch a coin toss. Each slot is written until its
-  // run is complete; the spare slot after the last run takes the last writes.
+  // The row's free bits first, eight cells at a time (their 0/1 bytes
+  // gathered into a byte by one multiply); then a run begins at each free
+  // bit after a clear one and ends at each free bit before a clear one, the
+  // padded border's bits being clear. A random map's row has a run every
+  // few cells: walking the set bits of those two masks costs a fraction of
+  // a test per cell (an 80 x 80 map's build: 190 k instructions here, for a
+  // branch-free test of every cell).
   const std::uint8_t* c = &cells_[static_cast<std::size_t>(row + 1) * stride_ + 1];  // c[-1], c[w_] are border
   std::uint64_t* bits = &free_bits_[static_cast<std::size_t>(row + 1) * free_words_];
   std::fill(bits, bits + free_words_, 0);
-  for (int x = 0; x < w_; ++x) bits[static_cast<std::size_t>(x + 1) >> 6] |= std::uint64_t{c[x] ^ 1u} << ((x + 1) & 63);
-  std::size_t begins = 0, ends = 0;
-  if (ends_upto_.empty()) {
-    for (int x = 0; x < w_; ++x) {
-      runs[begins].begin = x;
-      begins += static_cast<std::size_t>(c[x - 1] & (c[x] ^ 1));
-      runs[ends].end = x + 1;
-      ends += static_cast<std::size_t>((c[x] ^ 1) & c[x + 1]);
+  int x = 0;
+  for (; x + 8 <= w_; x += 8) {
+    std::uint64_t eight;
+    std::memcpy(&eight, c + x, 8);
+    const std::uint64_t free = ((eight ^ 0x0101010101010101ull) * 0x0102040810204080ull) >> 56;  // byte i's 0 or 1 to bit i
+    const int at = x + 1;
+    bits[static_cast<std::size_t>(at) >> 6] |= free << (at & 63);
+    if ((at & 63) > 56) bits[(static_cast<std::size_t>(at) >> 6) + 1] |= free >> (64 - (at & 63));
+  }
+  for (; x < w_; ++x) bits[static_cast<std::size_t>(x + 1) >> 6] |= std::uint64_t{c[x] ^ 1u} << ((x + 1) & 63);
+  std::uint16_t* upto = ends_upto_.empty() ? nullptr : &ends_upto_[static_cast<std::size_t>(row) * static_cast<std::size_t>(w_ + 1)];
+  std::size_t begins = 0, ends = 0, filled = 1;  // upto[0, filled) written
+  for (std::size_t t = 0; t < free_words_; ++t) {
+    const std::uint64_t f = bits[t];
+    const std::uint64_t before = f << 1 | (t > 0 ? bits[t - 1] >> 63 : 0);
+    const std::uint64_t after = f >> 1 | (t + 1 < free_words_ ? bits[t + 1] << 63 : 0);
+    for (std::uint64_t b = f & ~before; b; b &= b - 1) runs[begins++].begin = static_cast<int>(64 * t + static_cast<std::size_t>(std::countr_zero(b))) - 1;
+    for (std::uint64_t e = f & ~after; e; e &= e - 1) {
+      const std::size_t end = 64 * t + static_cast<std::size_t>(std::countr_zero(e));  // the run's last cell + 1
+      runs[ends].end = static_cast<int>(end);
+      // upto[x + 1]: the runs that end at cell x or before.
+      if (upto) std::fill(upto + filled, upto + end, static_cast<std::uint16_t>(ends));
+      filled = end;
+      ++ends;
     }
-  } else {
-    std::uint16_t* upto = &ends_upto_[static_cast<std::size_t>(row) * static_cast<std::size_t>(w_ + 1)];
+  }
+  if (upto) {
     upto[0] = 0;
-    for (int x = 0; x < w_; ++x) {
-      runs[begins].begin = x;
-      begins += static_cast<std::size_t>(c[x - 1] & (c[x] ^ 1));
-      runs[ends].end = x + 1;
-      ends += static_cast<std::size_t>((c[x] ^ 1) & c[x + 1]);
-      upto[x + 1] = static_cast<std::uint16_t>(ends);
-    }
+    std::fill(upto + filled, upto + w_ + 1, static_cast<std::uint16_t>(ends));
   }
   return static_cast<std::uint32_t>(ends);
 }
 
 void Occupancy::rebuild_line(int Y) {
-  const std::uint8_t* above = &cells_[static_cast<std::size_t>(Y + 1) * stride_];  // cells (X-1.., Y)
-  const std::uint8_t* below = &cells_[static_cast<std::size_t>(Y) * stride_];      // cells (X-1.., Y-1)
-  std::uint8_t* masks = &masks_[static_cast<std::size_t>(Y) * static_cast<std::size_t>(w_ + 1)];
-  // Padded index X + 1 is cell X, index X is cell X - 1.
-  for (int X = 0; X <= w_; ++X)
+  const std::uint8_t* __restrict above = &cells_[static_cast<std::size_t>(Y + 1) * stride_];  // cells (X-1.., Y)
+  const std::uint8_t* __restrict below = &cells_[static_cast<std::size_t>(Y) * stride_];      // cells (X-1.., Y-1)
+  std::uint8_t* __restrict masks = &masks_[static_cast<std::size_t>(Y) * static_cast<std::size_t>(w_ + 1)];
+  // Padded index X + 1 is cell X, index X is cell X - 1. (The width in a
+  // local and the pointers restrict: a byte written may alias anything, so
+  // the loop reloaded w_ at every point and was not vectorised.)
+  const int W = w_;
+  for (int X = 0; X <= W; ++X)
     masks[X] = static_cast<std::uint8_t>(above[X + 1] | above[X] << 1 | below[X] << 2 | below[X + 1] << 3);
   if (squeeze_) return;
   int* p = pinches_.data() + static_cast<std::size_t>(Y) * pinch_cap_;
   std::size_t n = 0;
-  for (int X = 0; X <= w_; ++X) {
+  for (int X = 0; X <= W; ++X) {
     p[n] = X;
     n += static_cast<std::size_t>(masks[X] == (kQ0 | kQ2) || masks[X] == (kQ1 | kQ3));
   }

@@ -75,7 +75,7 @@ int run_scen(ap::Planner& planner, const std::string& scen_path, bool json_out, 
   ap::check_scen_matches(scen, g, scen_path);
   const double p = g.cell_size();
   std::vector<double> times;
-  std::size_t found = 0, unreachable = 0, invalid = 0, longer = 0, queries = 0;
+  std::size_t found = 0, unreachable = 0, invalid = 0, out_of_memory = 0, longer = 0, queries = 0;
   double worst_excess = 0;
   for (const ap::ScenQuery& q : scen) {
     const int lineno = q.line;
@@ -86,7 +86,8 @@ int run_scen(ap::Planner& planner, const std::string& scen_path, bool json_out, 
     times.push_back(r.query_us);
     if (r.found()) ++found;
     else if (r.status == ap::Status::unreachable) ++unreachable;
-    else ++invalid;
+    else if (r.status == ap::Status::invalid_endpoint) ++invalid;
+    else ++out_of_memory;
     const double ref_m = ref * p;
     if (r.found() && r.length > ref_m + 1e-4 * std::max(1.0, ref_m)) { ++longer; worst_excess = std::max(worst_excess, r.length - ref_m); }
     if (json_out) {
@@ -99,13 +100,13 @@ int run_scen(ap::Planner& planner, const std::string& scen_path, bool json_out, 
     }
   }
   json s;
-  s["summary"] = {{"queries", queries}, {"found", found}, {"unreachable", unreachable}, {"invalid_endpoint", invalid},
+  s["summary"] = {{"queries", queries}, {"found", found}, {"unreachable", unreachable}, {"invalid_endpoint", invalid}, {"out_of_memory", out_of_memory},
                   {"longer_than_reference", longer}, {"worst_excess_m", worst_excess}, {"build_us", planner.build_us()},
                   {"query_us_median", percentile(times, 0.5)}, {"query_us_p95", percentile(times, 0.95)},
                   {"query_us_max", percentile(times, 1.0)}, {"method", ap::to_string(planner.def().method)}};
   if (warm_up_us >= 0) s["summary"]["warm_up_us"] = warm_up_us;
   std::cout << s.dump() << std::endl;
-  return longer == 0 ? 0 : 1;
+  return longer == 0 && out_of_memory == 0 ? 0 : 1;
 }
 
 }  // namespace

@@ -166,6 +166,14 @@ PlanesResult plan_on_planes(const Grid& map, const PlanesQuery& q, PlannerDef de
       (start ? from : to) = *c;
       r = pl.plan(from, to);
     }
+    if (r.status == Status::out_of_memory) {
+      // A plane left unsearched could hold the shortest path: no answer.
+      PlanesResult oom;
+      oom.status = Status::out_of_memory;
+      oom.reason = "plane " + std::to_string(best.planes) + " (" + std::to_string(angle) + " deg): " + r.reason;
+      oom.planes = best.planes;
+      return oom;
+    }
     if (r.found() && from != cut.to_grid(q.from)) r.waypoints.insert(r.waypoints.begin(), cut.to_grid(q.from));
     if (!r.found()) {
       (r.status == Status::invalid_endpoint ? refused : no_path) += 1;

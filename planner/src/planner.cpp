@@ -3,6 +3,7 @@
 #include "planner_impl.hpp"
 
 #include <cmath>
+#include <new>
 #include <numbers>
 #include <optional>
 #include <sstream>
@@ -14,6 +15,7 @@ const char* to_string(Status s) {
     case Status::found: return "found";
     case Status::unreachable: return "unreachable";
     case Status::invalid_endpoint: return "invalid_endpoint";
+    case Status::out_of_memory: return "out_of_memory";
   }
   return "?";
 }
@@ -44,8 +46,13 @@ std::string fmt_point(const Vec2& p) {
 struct Planner::State {
   Grid original;                 // as given
   std::optional<Grid> inflated;  // by the clearance, if there is one (a copy saved otherwise)
-  std::unique_ptr<PlannerImpl> engine;
+  std::unique_ptr<PlannerImpl> engine;  // null only after a query ran out of memory (see plan)
   const Grid& search() const { return inflated ? *inflated : original; }
+  // The engine, built again from the grid if it was dropped (throws std::bad_alloc).
+  PlannerImpl& engine_now(const PlannerDef& def) {
+    if (!engine) engine = make_impl(search(), def);
+    return *engine;
+  }
 };
 
 // The build time counts the grid's copy, when there is one.
@@ -76,18 +83,46 @@ Planner::~Planner() = default;
 Planner::Planner(Planner&&) noexcept = default;
 Planner& Planner::operator=(Planner&&) noexcept = default;
 
-double Planner::warm_up(unsigned threads) { return state_->engine->warm_up(threads); }
+double Planner::warm_up(unsigned threads) { return state_->engine_now(def_).warm_up(threads); }
 
-PlannerStats Planner::stats() const { return state_->engine->stats(); }
+PlannerStats Planner::stats() const { return state_->engine ? state_->engine->stats() : PlannerStats{}; }
 
 const Grid& Planner::grid() const { return state_->original; }
 const Grid& Planner::search_grid() const { return state_->search(); }
 
 
 PlanResult Planner::plan(const Vec2& from, const Vec2& to) {
-  auto t0 = std::chrono::steady_clock::now();
+  const auto t0 = std::chrono::steady_clock::now();
+  try {
+    return plan_or_throw(from, to);
+  } catch (const std::bad_alloc&) {
+    // A search cut short can leave the engine's caches half made (a list
+    // of edges taken but not filled): none of it is kept. Freeing it first
+    // gives the build back the most room.
+    state_->engine.reset();
+    try {
+      state_->engine_now(def_);
+    } catch (const std::bad_alloc&) {
+      // Left dropped: the next call builds it.
+    }
+    PlanResult out;
+    out.status = Status::out_of_memory;
+    out.build_us = build_us_;
+    try {
+      out.reason = "the query ran out of memory; the planner's map data was built again (any warm-up is lost)";
+    } catch (const std::bad_alloc&) {
+      // No room even for the reason: the status says it.
+    }
+    out.query_us = detail::elapsed_us(t0);
+    return out;
+  }
+}
+
+PlanResult Planner::plan_or_throw(const Vec2& from, const Vec2& to) {
+  const auto t0 = std::chrono::steady_clock::now();
   PlanResult out;
   out.build_us = build_us_;
+  PlannerImpl& engine = state_->engine_now(def_);
   const State& g = *state_;
   const double p = g.search().cell_size();
   auto check = [&](const Vec2& pt, const char* name) -> bool {
@@ -101,7 +136,7 @@ PlanResult Planner::plan(const Vec2& from, const Vec2& to) {
       return false;
     }
     const detail::Pt c{pt.x() / p, pt.y() / p};
-    if (!state_->engine->occupancy().point_free(c)) {
+    if (!engine.occupancy().point_free(c)) {
       // Word the reason by what the point fails: the map, the clearance, the squeeze.
       if (!detail::point_in_free_cells(g.original, c, true))
         out.reason = std::string(name) + " " + fmt_point(pt) + " is inside an obstacle (cell " +
@@ -130,7 +165,7 @@ PlanResult Planner::plan(const Vec2& from, const Vec2& to) {
   } else {
     out.waypoints.clear();
     PlanResult raw;
-    state_->engine->plan(s, d, raw);
+    engine.plan(s, d, raw);
     out.status = raw.status;
     out.reason = raw.reason;
     out.vertices = raw.vertices;
@@ -188,7 +223,8 @@ double Planner::update(std::span<const CellChange> changes) {
         g.inflated->set(x, y, blocked, h);
       }
   }
-  state_->engine->changed(g.search(), x0, y0, x1, y1);
+  // A dropped engine is built from the grid as it now is (see plan).
+  if (state_->engine) state_->engine->changed(g.search(), x0, y0, x1, y1);
   return detail::elapsed_us(t0);
 }
 

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <new>
 
 namespace autodrone::sim {
 
@@ -96,6 +97,12 @@ planner::Planner& global_planner(const ScenarioDef& sc, State& st, int layer) {
     p = std::make_unique<planner::Planner>(st.truth.at_altitude(sc.layers[static_cast<std::size_t>(layer)]).refined(st.refine), def);
   }
   return *p;
+}
+
+planner::PlanResult plan_or_throw(planner::Planner& pl, const Vec2& from, const Vec2& to) {
+  planner::PlanResult r = pl.plan(from, to);
+  if (r.status == planner::Status::out_of_memory) throw std::bad_alloc();
+  return r;
 }
 
 std::optional<std::string> check_area(const State& st, const planner::Polygon& area, bool add) {

@@ -29,6 +29,11 @@ bool can_start(const ScenarioDef& sc, const State& st, const Drone& d, double al
 /// The full-knowledge planner of layer `layer` (built on first use, dropped when the map changes).
 planner::Planner& global_planner(const ScenarioDef& sc, State& st, int layer);
 
+/// pl.plan(from, to) (metres), with a query that ran out of memory thrown as
+/// std::bad_alloc: the world must not go on as if that leg, order or optimum
+/// had no path (a drone failed, an order refused for want of memory).
+planner::PlanResult plan_or_throw(planner::Planner& pl, const Vec2& from, const Vec2& to);
+
 /// The one check of an area a client adds or removes: nothing if it can be
 /// applied, else the reason (too few points, a point not finite, a bad
 /// height when adding, no cell covered).

@@ -92,7 +92,7 @@ std::optional<std::string> check_order(const ScenarioDef& sc, State& st, const O
     if (round_trip_wh(sc, (o.destination - b.position).norm(), o.payload) > usable) continue;
     in_range = true;
     const auto t0 = std::chrono::steady_clock::now();
-    const planner::PlanResult r = top.plan(b.position, o.destination);
+    const planner::PlanResult r = plan_or_throw(top, b.position, o.destination);
     st.planner_clock.add(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count());
     if (r.found()) { reachable = true; break; }
     if (r.status == planner::Status::invalid_endpoint) return "no drone can hover there: " + r.reason;

@@ -131,7 +131,7 @@ void check_conflicts(const ScenarioDef& sc, State& st) {
 JourneyMetrics record_journey(const ScenarioDef& sc, State& st, const Drone& d, const Vec2& from, const Vec2& to) {
   double best = std::numeric_limits<double>::infinity();
   for (std::size_t k = 0; k < sc.layers.size(); ++k) {
-    const planner::PlanResult opt = global_planner(sc, st, static_cast<int>(k)).plan(from, to);
+    const planner::PlanResult opt = plan_or_throw(global_planner(sc, st, static_cast<int>(k)), from, to);
     if (opt.found()) best = std::min(best, opt.length);
   }
   JourneyMetrics j{d.view.id, d.view.order, d.outbound, static_cast<int>(d.stops.size()), d.replans, d.flown, 0, 1.0};

@@ -16,6 +16,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <new>
 #include <numbers>
 #include <optional>
 
@@ -33,13 +34,13 @@ constexpr int kMaxForgottenTries = 20;  // legs of a journey planned with old bl
 planner::PlanResult timed_plan(State& st, planner::Planner& pl, const Vec2& a, const Vec2& b) {
   const auto t0 = std::chrono::steady_clock::now();
   Vec2 from = a, to = b;  // the endpoints planned, after any move
-  planner::PlanResult r = pl.plan(from, to);
+  planner::PlanResult r = plan_or_throw(pl, from, to);
   for (int fix = 0; fix < 2 && r.status == planner::Status::invalid_endpoint; ++fix) {
     const bool start = r.bad_endpoint == planner::Endpoint::start;
     const std::optional<Vec2> c = planner::free_centre_near(pl, start ? from : to);
     if (!c) break;
     (start ? from : to) = *c;
-    planner::PlanResult again = pl.plan(from, to);
+    planner::PlanResult again = plan_or_throw(pl, from, to);
     if (again.status == planner::Status::invalid_endpoint && again.bad_endpoint == r.bad_endpoint) break;
     r = std::move(again);
   }
@@ -381,11 +382,13 @@ LegPlan plane_leg(const ScenarioDef& sc, State& st, Drone& d) {
   }
   const auto t0 = std::chrono::steady_clock::now();
   planner::PlanesResult r = planner::plan_on_planes(st.truth, q, window_planner_def(sc));
+  if (r.status == planner::Status::out_of_memory) throw std::bad_alloc();  // as plan_or_throw
   if (!r.found() && !ex.to_goal && std::abs(q.to.z() - sc.layers[layer]) > 1e-9) {
     // The stop may lie over something taller than the altitude on the way:
     // on the layer whose memory chose it, it is known clear.
     q.to.z() = sc.layers[layer];
     r = planner::plan_on_planes(st.truth, q, window_planner_def(sc));
+    if (r.status == planner::Status::out_of_memory) throw std::bad_alloc();
   }
   const double us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
   st.planner_clock.add(us);

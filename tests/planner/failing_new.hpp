@@ -9,4 +9,10 @@ namespace test_support {
 /// std::bad_alloc (once: the countdown then stops). n < 0: none fails.
 void fail_allocation_after(long n);
 
+/// The same, but `count` allocations in a row fail (then none does).
+void fail_allocations_after(long n, long count);
+
+/// Whether an allocation has failed since the countdown was last set.
+bool allocation_failed();
+
 }  // namespace test_support

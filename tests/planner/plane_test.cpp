@@ -1,10 +1,12 @@
 // Rotated planes pivoted at the source (planner/src/plane.cpp).
 #include "autodrone/planner/plane.hpp"
+#include "failing_new.hpp"
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
+#include <new>
 #include <set>
 #include <utility>
 
@@ -157,6 +159,50 @@ TEST(PlanesPlanner, APathOnAPlaneNeverPassesBelowAnObstaclesTop) {
   EXPECT_EQ(r.waypoints.back(), q.to);
   EXPECT_GE(r.length, (q.to - q.from).norm());
   expect_clear_of_prisms(map, r, TiltedPlane::through(q.from, q.to, r.angle_deg), q.clearance_m, q.cut.vertical_clearance_m);
+}
+
+// Memory that runs out anywhere in the planes' search is never taken for a
+// missing path: cutting a plane or building its planner throws
+// std::bad_alloc, a plane's query gives out_of_memory (the planes after it
+// untried), and a search that ran short of nothing finds the path.
+TEST(PlanesPlanner, MemoryRunningOutIsNoAnswerNeverNoPath) {
+  Grid map(40, 24, 1.0);
+  for (int y = 6; y < 18; ++y)
+    for (int x = 18; x < 22; ++x) map.set(x, y, true);  // a tower taller than the airspace
+  for (int y = 0; y < 24; ++y)
+    for (int x = 8; x < 10; ++x) map.set(x, y, true, 33);
+  PlanesQuery q;
+  q.from = {3, 12, 30};
+  q.to = {37, 12, 40};
+  q.cut.floor_m = 20;
+  q.cut.ceiling_m = 80;
+  const PlanesResult want = plan_on_planes(map, q);
+  ASSERT_TRUE(want.found()) << want.reason;
+  int threw = 0, no_answer = 0;
+  for (long k = 0;; k += 1 + k / 4) {
+    test_support::fail_allocation_after(k);
+    PlanesResult r;
+    bool thrown = false;
+    try {
+      r = plan_on_planes(map, q);
+    } catch (const std::bad_alloc&) {
+      thrown = true;
+    }
+    const bool failed = test_support::allocation_failed();
+    test_support::fail_allocation_after(-1);
+    if (thrown) { ++threw; continue; }
+    if (!failed) {
+      ASSERT_TRUE(r.found()) << "allocation " << k << ": " << r.reason;
+      EXPECT_EQ(r.length, want.length);
+      break;
+    }
+    ++no_answer;
+    ASSERT_EQ(r.status, Status::out_of_memory) << "allocation " << k << ": " << r.reason;
+    EXPECT_TRUE(r.waypoints.empty());
+    EXPECT_NE(r.reason.find("out of memory"), std::string::npos) << r.reason;
+  }
+  EXPECT_GT(threw, 0);
+  EXPECT_GT(no_answer, 0);
 }
 
 TEST(PlanesPlanner, WithEveryObstacleTallerThanTheAirspacePlanesReduceToTheFlatLayer) {

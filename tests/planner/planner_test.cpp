@@ -1,6 +1,7 @@
 // Property tests of the planner facade against the brute-force reference, the
 // paper's worked example, endpoint errors, clearance and incremental updates.
 #include "autodrone/planner/planner.hpp"
+#include "failing_new.hpp"
 #include "reference.hpp"
 
 #include <gtest/gtest.h>
@@ -223,6 +224,79 @@ TEST(PlannerErrors, EndpointsOutsideOrInsideObstaclesHaveReasons) {
     }
   }
   for (int k : {0, ap::PlannerDef::kMaxLandmarks}) EXPECT_NO_THROW(ap::Planner(grid, {ap::Method::fast, true, 0.0, k}));
+}
+
+// A query that runs out of memory anywhere answers out_of_memory and does
+// not throw; every later query is answered as a fresh planner answers it
+// (the half-made caches dropped: a warmed-up planner is cold again). If the
+// map data cannot be built again either, queries answer out_of_memory until
+// one can, and the stats are zero meanwhile.
+TEST(PlannerErrors, AQueryThatRunsOutOfMemoryAnswersSoThenAsAFreshPlanner) {
+  std::mt19937_64 rng(31);
+  const int w = 40, h = 30;
+  const ap::Grid grid = random_grid(rng, w, h, 0.15);
+  std::vector<std::pair<ap::Vec2, ap::Vec2>> queries;
+  for (int q = 0; q < 12; ++q) queries.push_back({random_point(rng, w, h), random_point(rng, w, h)});
+  const std::size_t failing = 9;  // the query that runs out of memory; those before fill the caches
+  struct Case {
+    ap::Method method;
+    bool warm;
+  };
+  for (const Case c : {Case{ap::Method::fast, false}, Case{ap::Method::fast, true}, Case{ap::Method::paper, false}}) {
+    const ap::PlannerDef def{c.method, true};
+    ap::Planner fresh(grid, def);
+    std::vector<ap::PlanResult> want;
+    for (const auto& [a, b] : queries) want.push_back(fresh.plan(a, b));
+    ASSERT_TRUE(want[failing].found());
+    auto answers_as_fresh = [&](ap::Planner& p, const std::string& what) {
+      for (std::size_t q = 0; q < queries.size(); ++q) {
+        const ap::PlanResult r = p.plan(queries[q].first, queries[q].second);
+        ASSERT_EQ(r.status, want[q].status) << what << ", query " << q;
+        ASSERT_EQ(r.length, want[q].length) << what << ", query " << q;
+      }
+    };
+    int failed = 0;
+    for (long k = 0;; k += 1 + k / 8) {
+      const std::string what = std::string(ap::to_string(c.method)) + (c.warm ? " warmed up" : "") + ", failing at allocation " + std::to_string(k);
+      ap::Planner p(grid, def);
+      if (c.warm) p.warm_up();
+      for (std::size_t q = 0; q < failing; ++q) p.plan(queries[q].first, queries[q].second);
+      test_support::fail_allocation_after(k);
+      const ap::PlanResult r = p.plan(queries[failing].first, queries[failing].second);
+      test_support::fail_allocation_after(-1);
+      if (r.status != ap::Status::out_of_memory) {  // k beyond the query's allocations
+        ASSERT_EQ(r.length, want[failing].length) << what;
+        break;
+      }
+      ++failed;
+      EXPECT_NE(r.reason.find("out of memory"), std::string::npos) << what << ": " << r.reason;
+      EXPECT_TRUE(r.waypoints.empty()) << what;
+      EXPECT_EQ(r.length, 0.0) << what;
+      const ap::PlannerStats st = p.stats();
+      EXPECT_GT(st.nodes, 0u) << what;  // built again at once
+      if (c.method == ap::Method::fast) {
+        EXPECT_EQ(st.lists, 0u) << what;  // what the warm-up and the queries cached is gone
+        EXPECT_EQ(st.landmarks, 0) << what;
+      }
+      answers_as_fresh(p, what);
+      if (HasFatalFailure()) return;
+    }
+    EXPECT_GE(failed, 3) << ap::to_string(c.method) << (c.warm ? " warmed up" : "");
+    // The build after the failure fails too: the map data stays dropped
+    // until a call can build it; meanwhile a query answers out_of_memory
+    // (its reason may be lost with the memory) and the stats are zero.
+    ap::Planner p(grid, def);
+    if (c.warm) p.warm_up();
+    test_support::fail_allocations_after(0, 1000000);
+    const ap::PlanResult r1 = p.plan(queries[failing].first, queries[failing].second);
+    const ap::PlanResult r2 = p.plan(queries[failing].first, queries[failing].second);
+    test_support::fail_allocation_after(-1);
+    EXPECT_EQ(r1.status, ap::Status::out_of_memory);
+    EXPECT_EQ(r2.status, ap::Status::out_of_memory);
+    EXPECT_EQ(p.stats().nodes, 0u);
+    answers_as_fresh(p, std::string(ap::to_string(c.method)) + " after a failed rebuild");
+    EXPECT_GT(p.stats().nodes, 0u);
+  }
 }
 
 TEST(PlannerResult, HeadingsAndDegenerateQuery) {

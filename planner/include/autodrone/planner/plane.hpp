@@ -159,7 +159,10 @@ struct PlanesResult {
 /// clearance is planned as clearance / cos t in plane metres, which keeps it
 /// in the world. The airspace test is waived round S and D (by the clearance
 /// and two cells): an endpoint may lie at the floor or the ceiling. S and D
-/// closer than 1 mm horizontally give invalid_endpoint.
+/// closer than 1 mm horizontally give invalid_endpoint. A plane's query that
+/// runs out of memory gives out_of_memory, the planes after it untried (one
+/// unsearched could hold the shortest path); cutting a plane or building its
+/// planner throws std::bad_alloc as any build does.
 PlanesResult plan_on_planes(const Grid& map, const PlanesQuery& q, PlannerDef def = {});
 
 }  // namespace autodrone::planner

@@ -3,7 +3,8 @@
 // (Jana & Jana, "AutoDrone", section "Destination to Base-Station Shortest Path").
 //
 // Build once per map (slow, reusable), then query many times (fast). A query
-// never throws: its result carries a status and a reason.
+// never throws: its result carries a status and a reason (out_of_memory
+// included).
 //
 // Semantics (all methods): the drone is a point that may fly anywhere in the
 // closed free cells. It may run along an edge of a blocked cell whose other side
@@ -32,13 +33,14 @@ enum class Status {
   found,             ///< a shortest path was found
   unreachable,       ///< both endpoints valid, no obstacle-free path joins them
   invalid_endpoint,  ///< an endpoint lies inside an obstacle or outside the map (see reason)
+  out_of_memory,     ///< the query could not get the memory it needed; no answer (Planner::plan says what the planner keeps)
 };
 
 /// Which endpoint a query refused (Status::invalid_endpoint), so that callers
 /// branch on it rather than on the reason's words.
 enum class Endpoint { none, start, destination };
 
-/// Name of a status as used in JSON ("found", "unreachable", "invalid_endpoint").
+/// Name of a status as used in JSON ("found", "unreachable", "invalid_endpoint", "out_of_memory").
 const char* to_string(Status s);
 /// Name of a method ("paper", "fast").
 const char* to_string(Method m);
@@ -112,6 +114,13 @@ class Planner {
   Planner& operator=(Planner&&) noexcept;
 
   /// Shortest obstacle-free path from `from` to `to` (metres, world frame).
+  /// Never throws. A query that runs out of memory (std::bad_alloc anywhere
+  /// in it) answers Status::out_of_memory; the planner then drops its map
+  /// data, which a failed search may have left half made (a corner's list of
+  /// edges cut short would hide edges from every later search), and builds
+  /// it again from the map as it is now, updates included: what warm_up()
+  /// built is gone until it is called again. If even that build fails, the
+  /// next call builds it (a query until then answers out_of_memory too).
   PlanResult plan(const Vec2& from, const Vec2& to);
 
   /// Applies changed cells (given on the original, un-inflated map) and updates
@@ -124,11 +133,15 @@ class Planner {
   /// queries on one map; memory grows with the edges (see the README's
   /// figures). The corners' scans are shared among `threads` threads (at
   /// least 1; the calling thread is one of them); the result is the same for
-  /// any number.
+  /// any number. Throws std::bad_alloc if memory runs out; the planner's
+  /// answers are still a fresh one's (it keeps the edge lists only if every
+  /// one was made).
   double warm_up(unsigned threads = 1);
 
   /// What the planner holds now: nodes, cached lists and edges, and which of
-  /// the fast method's aids are on. Cheap (a few counters).
+  /// the fast method's aids are on. Cheap (a few counters). All zero while
+  /// the map data is dropped (after a query that ran out of memory, until a
+  /// build succeeds: see plan).
   PlannerStats stats() const;
 
   /// The grid as given (before clearance inflation).
@@ -142,6 +155,7 @@ class Planner {
  private:
   struct State;  // the grids and the method's engine
   void build(Grid&& grid);
+  PlanResult plan_or_throw(const Vec2& from, const Vec2& to);  // plan, std::bad_alloc let through
   PlannerDef def_;
   double build_us_ = 0.0;
   std::unique_ptr<State> state_;

@@ -132,9 +132,9 @@ void expect_clear_of_prisms(const Grid& map, const PlanesResult& r, const Tilted
   }
 }
 
-TEST(PlanesPlanner, APathOnAPlaneNeverPassesBelowAnObstaclesTop) {
-  // A tower taller than the airspace across the straight line, and low blocks
-  // a plane can fly over: S at 30 m, D at 45 m.
+// A tower taller than the airspace across the straight line, and low blocks
+// a plane can fly over: S at 30 m, D at 45 m.
+std::pair<Grid, PlanesQuery> tower_world() {
   Grid map(60, 40, 1.0);
   for (int y = 10; y < 30; ++y)
     for (int x = 28; x < 32; ++x) map.set(x, y, true);  // the tower
@@ -150,6 +150,11 @@ TEST(PlanesPlanner, APathOnAPlaneNeverPassesBelowAnObstaclesTop) {
   q.cut.ceiling_m = 80;
   q.cut.vertical_clearance_m = 1.0;
   q.clearance_m = 0.9;
+  return {std::move(map), q};
+}
+
+TEST(PlanesPlanner, APathOnAPlaneNeverPassesBelowAnObstaclesTop) {
+  const auto [map, q] = tower_world();
   const PlanesResult r = plan_on_planes(map, q);
   ASSERT_TRUE(r.found()) << r.reason;
   EXPECT_EQ(r.planes, 13);
@@ -166,16 +171,7 @@ TEST(PlanesPlanner, APathOnAPlaneNeverPassesBelowAnObstaclesTop) {
 // std::bad_alloc, a plane's query gives out_of_memory (the planes after it
 // untried), and a search that ran short of nothing finds the path.
 TEST(PlanesPlanner, MemoryRunningOutIsNoAnswerNeverNoPath) {
-  Grid map(40, 24, 1.0);
-  for (int y = 6; y < 18; ++y)
-    for (int x = 18; x < 22; ++x) map.set(x, y, true);  // a tower taller than the airspace
-  for (int y = 0; y < 24; ++y)
-    for (int x = 8; x < 10; ++x) map.set(x, y, true, 33);
-  PlanesQuery q;
-  q.from = {3, 12, 30};
-  q.to = {37, 12, 40};
-  q.cut.floor_m = 20;
-  q.cut.ceiling_m = 80;
+  const auto [map, q] = tower_world();
   const PlanesResult want = plan_on_planes(map, q);
   ASSERT_TRUE(want.found()) << want.reason;
   int threw = 0, no_answer = 0;

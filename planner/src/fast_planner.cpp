@@ -281,7 +281,10 @@ class FastPlanner final : public PlannerImpl {
       // and its wedge worked out (a cache miss at each corner expanded).
       if (id < looked_.size()) {
         const std::uint32_t slot = slot_of(id);
-        if (slot != kNoList) __builtin_prefetch(&lists_[slot]);
+        if (slot != kNoList) {
+          __builtin_prefetch(&lists_[slot]);
+          if (slots_by_rank_) prefetch_edges(lists_[slot]);
+        }
       }
       NodeSearch& su = search_(id);
       if (closed(su)) continue;
@@ -464,6 +467,7 @@ class FastPlanner final : public PlannerImpl {
     sv.g = gv;
     sv.parent = from;
     if (v == D_) bound_ = gv;
+    else if (slots_by_rank_) __builtin_prefetch(&lists_[node_rank(v)]);
     heap_().push(f, v);
   }
 

@@ -411,7 +411,7 @@ class FastPlanner final : public PlannerImpl {
     for (int g = 0; g < 8; ++g) {
       std::uint64_t w;
       std::memcpy(&w, flag + 8 * g, 8);
-      bits |= ((w * 0x0102040810204080ull) >> 56) << (8 * g);  // byte i's 0 or 1 to bit i
+      bits |= detail::bytes01_to_bits(w) << (8 * g);
     }
     return bits;
   }

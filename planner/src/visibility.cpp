@@ -86,7 +86,7 @@ std::uint32_t Occupancy::scan_row(int row, Run* runs) {
   for (; x + 8 <= w_; x += 8) {
     std::uint64_t eight;
     std::memcpy(&eight, c + x, 8);
-    const std::uint64_t free = ((eight ^ 0x0101010101010101ull) * 0x0102040810204080ull) >> 56;  // byte i's 0 or 1 to bit i
+    const std::uint64_t free = bytes01_to_bits(eight ^ 0x0101010101010101ull);
     const int at = x + 1;
     bits[static_cast<std::size_t>(at) >> 6] |= free << (at & 63);
     if ((at & 63) > 56) bits[(static_cast<std::size_t>(at) >> 6) + 1] |= free >> (64 - (at & 63));

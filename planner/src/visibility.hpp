@@ -8,6 +8,7 @@
 
 #include <cstddef>
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstdint>
 #include <span>
@@ -19,6 +20,17 @@ struct Pt {
   double x = 0;
   double y = 0;
 };
+
+/// Eight bytes, each 0 or 1 (byte i: bits 8i to 8i + 7 of `eight`), as the
+/// eight low bits of the result (byte i to bit i): one multiply places every
+/// byte's bit in the top byte, with no carries between them. Any other byte
+/// value gives garbage.
+inline std::uint64_t bytes01_to_bits(std::uint64_t eight) {
+  // Its callers memcpy eight cells into `eight`: byte i is cell i only on a
+  // little-endian machine.
+  static_assert(std::endian::native == std::endian::little, "bytes01_to_bits reads memory order as little-endian");
+  return (eight * 0x0102040810204080ull) >> 56;
+}
 
 /// A maximal run of free cells [begin, end) in one row, as x extents.
 struct Run {

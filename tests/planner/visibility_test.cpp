@@ -111,6 +111,14 @@ void check_before_and_after_a_change(ap::Grid& g, dt::Occupancy& occ, std::mt199
   check("after a change");
 }
 
+TEST(Visibility, EightZeroOrOneBytesBecomeEightBits) {
+  for (unsigned pattern = 0; pattern < 256; ++pattern) {
+    std::uint64_t eight = 0;
+    for (int i = 0; i < 8; ++i) eight |= std::uint64_t{(pattern >> i) & 1u} << (8 * i);
+    EXPECT_EQ(ap::detail::bytes01_to_bits(eight), pattern) << "pattern " << pattern;
+  }
+}
+
 TEST(Visibility, RunsAreEveryRowsMaximalFreeStretchesBuiltAndRefreshed) {
   // A map built writes its runs in one pass, a refresh rewrites rows in
   // place: either way a row's runs are its maximal stretches of free cells,

@@ -26,6 +26,7 @@
 #include <mutex>
 #include <new>
 #include <string>
+#include <system_error>
 #include <thread>
 #include <limits>
 #include <queue>
@@ -942,9 +943,9 @@ class FastPlanner final : public PlannerImpl {
     return bits;
   }
 
-  // f(begin, end) over [0, n) in chunks of kChunk, on `threads` threads (this
-  // one among them). The first exception a chunk throws (std::bad_alloc) is
-  // rethrown here once all have stopped.
+  // f(begin, end) over [0, n) in chunks of kChunk, on up to `threads`
+  // threads (this one among them). The first exception a chunk throws
+  // (std::bad_alloc) is rethrown here once all have stopped.
   static constexpr std::size_t kChunk = 256;
   template <class F>
   static void for_chunks(std::size_t n, unsigned threads, F&& f) {
@@ -960,8 +961,17 @@ class FastPlanner final : public PlannerImpl {
         if (!failed) failed = std::current_exception();
       }
     };
+    // A helper that cannot start (no memory for its state, or the system's
+    // limit on threads) leaves its share to the others, as the chunks come
+    // from one counter: the result is the same. (The room is reserved first,
+    // so that a helper already started is never lost to a reallocation.)
     std::vector<std::thread> helpers;
-    for (unsigned k = 1; k < std::max(1u, threads); ++k) helpers.emplace_back(work);
+    try {
+      helpers.reserve(std::max(1u, threads) - 1);
+      for (unsigned k = 1; k < std::max(1u, threads); ++k) helpers.emplace_back(work);
+    } catch (const std::system_error&) {
+    } catch (const std::bad_alloc&) {
+    }
     work();
     for (std::thread& t : helpers) t.join();
     if (failed) std::rethrow_exception(failed);

@@ -72,6 +72,10 @@ TEST(FastPlanner, AWarmUpOnSeveralThreadsGivesTheSameAnswers) {
 // that answers every query as a fresh one does. One that fails making the
 // lists (the scans, the mirror, the sorts) keeps none of them and counts no
 // edge; one that fails after (the reach, the landmarks) keeps them all.
+// On one thread, and on three, where the helpers' own allocations (each
+// thread's state) fail too: a warm-up that cannot start a helper goes on
+// with those it has (until 2026-12-25 a failure at the second helper left
+// the first one joinable, and the unwinding ended the program).
 TEST(FastPlanner, AWarmUpThatRunsOutOfMemoryLeavesAColdPlanner) {
   std::mt19937_64 rng(12);
   std::uniform_real_distribution<double> unit(0, 1);
@@ -79,32 +83,42 @@ TEST(FastPlanner, AWarmUpThatRunsOutOfMemoryLeavesAColdPlanner) {
   const ap::Grid grid = reference::random_grid(rng, w, h, 0.15);
   std::vector<std::pair<ap::Vec2, ap::Vec2>> queries;
   for (int q = 0; q < 20; ++q) queries.push_back({{unit(rng) * w, unit(rng) * h}, {std::floor(unit(rng) * (w + 1)), std::floor(unit(rng) * (h + 1))}});
-  for (bool squeeze : {true, false}) {
-    ap::Planner fresh(grid, {ap::Method::fast, squeeze});
-    std::vector<double> want;
-    for (const auto& [a, b] : queries) want.push_back(fresh.plan(a, b).length);
-    int failed = 0;
-    for (long k = 0;; k += 1 + k / 8) {
-      ap::Planner p(grid, {ap::Method::fast, squeeze});
-      test_support::fail_allocation_after(k);
-      bool threw = false;
-      try {
-        p.warm_up(1);
-      } catch (const std::bad_alloc&) {
-        threw = true;
+  for (const unsigned threads : {1u, 3u})
+    for (bool squeeze : {true, false}) {
+      ap::Planner fresh(grid, {ap::Method::fast, squeeze});
+      std::vector<double> want;
+      for (const auto& [a, b] : queries) want.push_back(fresh.plan(a, b).length);
+      int failed = 0, whole = 0;
+      for (long k = 0;; k += 1 + k / 8) {
+        ap::Planner p(grid, {ap::Method::fast, squeeze});
+        test_support::fail_allocation_after(k);
+        bool threw = false;
+        try {
+          p.warm_up(threads);
+        } catch (const std::bad_alloc&) {
+          threw = true;
+        }
+        const bool hit = test_support::allocation_failed();
+        test_support::fail_allocation_after(-1);
+        if (!hit) break;
+        ++failed;
+        const ap::PlannerStats st = p.stats();
+        const std::string at = "failing at allocation " + std::to_string(k) + ", squeeze " + std::to_string(squeeze) + ", threads " + std::to_string(threads);
+        // Only a helper that could not start is no failure of the warm-up:
+        // its lists are then all made.
+        if (!threw) {
+          ++whole;
+          ASSERT_EQ(st.lists, st.nodes) << at;
+        }
+        ASSERT_TRUE(st.lists == 0 || st.lists == st.nodes) << st.lists << " of " << st.nodes << " lists, " << at;
+        if (st.lists == 0) ASSERT_EQ(st.edges, 0u) << at;
+        else ASSERT_GT(st.edges, 0u) << at;
+        for (std::size_t q = 0; q < queries.size(); ++q) ASSERT_EQ(p.plan(queries[q].first, queries[q].second).length, want[q]) << at << ", query " << q;
       }
-      test_support::fail_allocation_after(-1);
-      if (!threw) break;
-      ++failed;
-      const ap::PlannerStats st = p.stats();
-      ASSERT_TRUE(st.lists == 0 || st.lists == st.nodes) << st.lists << " of " << st.nodes << " lists, failing at allocation " << k << ", squeeze " << squeeze;
-      if (st.lists == 0) ASSERT_EQ(st.edges, 0u) << "failing at allocation " << k << ", squeeze " << squeeze;
-      else ASSERT_GT(st.edges, 0u);
-      for (std::size_t q = 0; q < queries.size(); ++q)
-        ASSERT_EQ(p.plan(queries[q].first, queries[q].second).length, want[q]) << "failing at allocation " << k << ", query " << q;
+      EXPECT_GT(failed, 20);  // the sweep reached far into the warm-up
+      if (threads > 1) EXPECT_GT(whole, 0);  // and a helper's start (its state's allocation)
+      else EXPECT_EQ(whole, 0);
     }
-    EXPECT_GT(failed, 20);  // the sweep reached far into the warm-up
-  }
 }
 
 TEST(FastPlanner, AWarmedUpPlannerGivesAFreshOnesLengths) {

@@ -132,7 +132,8 @@ class Planner {
   /// returns the time taken in microseconds (wall clock). Worth it for many
   /// queries on one map; memory grows with the edges (see the README's
   /// figures). The corners' scans are shared among `threads` threads (at
-  /// least 1; the calling thread is one of them); the result is the same for
+  /// least 1; the calling thread is one of them; a thread that cannot be
+  /// started leaves its share to the others); the result is the same for
   /// any number. Throws std::bad_alloc if memory runs out; the planner's
   /// answers are still a fresh one's (it keeps the edge lists only if every
   /// one was made).

@@ -99,6 +99,9 @@ int main(int argc, char** argv) {
     }
     def = sim::load_scenario(scenario_path);
     if (seed) def.seed = *seed;
+  } catch (const std::bad_alloc&) {
+    std::cerr << "autodrone-server: " << scenario_path << ": out of memory while reading it (no output written)\n";
+    return 2;
   } catch (const std::exception& e) {
     std::cerr << "autodrone-server: " << e.what() << "\n";
     return 2;
@@ -110,6 +113,9 @@ int main(int argc, char** argv) {
     built = std::make_unique<sim::World>(def);
   } catch (const sim::ScenarioError& e) {
     std::cerr << "autodrone-server: " << e.what() << "\n";
+    return 2;
+  } catch (const std::bad_alloc&) {
+    std::cerr << "autodrone-server: " << scenario_path << ": out of memory while building its world (no output written)\n";
     return 2;
   }
   sim::World& world = *built;
@@ -247,6 +253,15 @@ int main(int argc, char** argv) {
     }
   } catch (const autodrone::dds::Error& e) {
     std::cerr << "\nautodrone-server: DDS: " << e.what() << "\n";
+    return 2;
+  } catch (const std::bad_alloc&) {
+    // Mid-step: the world is not whole, so no report is made of it. What
+    // clients saw and the event log hold the steps before this one, and the
+    // journal's last mark is at or before it: a resume loses nothing.
+    events.flush();
+    std::cerr << "\nautodrone-server: out of memory in the step after t = " << world.time() << " s (step " << world.steps()
+              << "): the run stops here, no report written; the event log holds every step before it"
+              << (journal ? "; --resume " + journal->file().string() + " goes on from the journal's last mark" : std::string()) << "\n";
     return 2;
   }
   if (tty) std::fprintf(stderr, "\n");

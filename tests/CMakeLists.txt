@@ -227,3 +227,9 @@ gtest_discover_tests(server_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS small)
 add_test(NAME cli.journal_kill COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/journal_kill_test.sh $<TARGET_FILE:autodrone-server> ${PROJECT_SOURCE_DIR}
          ${CMAKE_CURRENT_BINARY_DIR}/journal-kill)
 set_tests_properties(cli.journal_kill PROPERTIES LABELS small TIMEOUT 120)
+# Under an address-space limit, which the sanitizers' shadow memory cannot live in.
+if(NOT AUTODRONE_SANITIZE AND NOT AUTODRONE_FUZZ)
+  add_test(NAME cli.server_out_of_memory COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/out_of_memory_test.sh $<TARGET_FILE:autodrone-server>
+           ${CMAKE_CURRENT_BINARY_DIR}/out-of-memory)
+  set_tests_properties(cli.server_out_of_memory PROPERTIES LABELS small TIMEOUT 120)
+endif()

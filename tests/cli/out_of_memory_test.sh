@@ -1,0 +1,55 @@
+#!/usr/bin/env bash
+# A run that runs out of memory stops with a message and exit code 2, never
+# an abort, and loses nothing: under an address-space limit (prlimit --as) a
+# 4 km x 4 km world cannot be built at 150 MB (a file of an earlier run left
+# as it was), and at 450 MB it is built but its first plan (the global
+# planner, made when the order comes at t = 5 s) cannot be; that run's
+# journal then resumes without the limit and delivers the order.
+#   out_of_memory_test.sh SERVER WORK
+# (Not under the sanitizers: their shadow memory needs terabytes of address
+# space.)
+set -u
+SERVER=$1 WORK=$2
+rm -rf "$WORK" && mkdir -p "$WORK"
+fail() { echo "FAIL: $*" >&2; exit 1; }
+S=$WORK/big.yaml
+cat >"$S" <<'YAML'
+name: big-open-world
+seed: 1
+end_time: 900
+world: {width: 4000, height: 4000, cell: 1}
+map:
+  polygons:
+    - {box: [1000, 1000, 1200, 3000], height: 100}
+    - {box: [2500, 500, 2600, 3500], height: 100}
+bases:
+  - {name: base, position: [100, 100], drones: 1}
+drone: {cruise_speed: 15, acceleration: 3, battery_wh: 6000, radius: 0.4}
+layers: [30]
+orders:
+  - {id: far, release: 5, to: [1500, 2000], payload: 0.5}
+expect: {min_delivered: 1}
+YAML
+mb() { echo $(($1 * 1024 * 1024)); }
+
+echo "an earlier run's" >"$WORK/events.jsonl"
+prlimit --as="$(mb 150)" "$SERVER" --scenario "$S" --no-dds --fast --until-done --quiet --events "$WORK/events.jsonl" >"$WORK/build.out" 2>&1
+rc=$?
+cat "$WORK/build.out"
+[ $rc -eq 2 ] || fail "150 MB: exit code $rc, not 2"
+grep -q "out of memory while" "$WORK/build.out" || fail "150 MB: no message of memory running out"
+[ "$(cat "$WORK/events.jsonl")" = "an earlier run's" ] || fail "150 MB: the earlier run's event log was touched"
+
+prlimit --as="$(mb 450)" "$SERVER" --scenario "$S" --no-dds --fast --until-done --quiet --journal "$WORK/j.jsonl" --events "$WORK/events.jsonl" >"$WORK/step.out" 2>&1
+rc=$?
+cat "$WORK/step.out"
+[ $rc -eq 2 ] || fail "450 MB: exit code $rc, not 2"
+grep -q "out of memory in the step after t = 5 s (step 250)" "$WORK/step.out" || fail "450 MB: not stopped in the step that plans the order"
+grep -q -- "--resume $WORK/j.jsonl" "$WORK/step.out" || fail "450 MB: the message does not name the journal to resume"
+
+"$SERVER" --resume "$WORK/j.jsonl" --no-dds --fast --until-done --quiet --events "$WORK/events.jsonl" --report "$WORK/report.json" >"$WORK/resume.out" 2>&1 ||
+  fail "the resumed run: $(cat "$WORK/resume.out")"
+cat "$WORK/resume.out"
+grep -q '"delivered": 1,' "$WORK/report.json" || fail "the resumed run did not deliver the order"
+grep -q '"type":"delivered"' "$WORK/events.jsonl" || fail "no delivery in the resumed run's event log"
+echo "PASS"

@@ -4,11 +4,26 @@
 #include <cstdlib>
 #include <new>
 
+#include <sys/mman.h>
+#include <sys/syscall.h>
+#include <unistd.h>
+
 namespace {
 std::atomic<long> allocations_before_failure{-1};
 std::atomic<long> failures_left{0};  // after the countdown: how many fail in a row
 std::atomic<bool> failed{false};
 }  // namespace
+
+// Counts one allocation; true if it is to fail.
+bool this_one_fails() {
+  if (allocations_before_failure.load(std::memory_order_relaxed) >= 0 && allocations_before_failure.fetch_sub(1) == 0) {
+    // Each failure but the last winds the countdown back to fail the next.
+    if (failures_left.fetch_sub(1) > 1) allocations_before_failure = 0;
+    failed = true;
+    return true;
+  }
+  return false;
+}
 
 namespace test_support {
 void fail_allocation_after(long n) { fail_allocations_after(n, 1); }
@@ -24,14 +39,44 @@ bool allocation_failed() { return failed; }
 // call these). In a file of their own: seen inlined next to the tests, GCC
 // warns that malloc's memory is freed by a mismatched function.
 void* operator new(std::size_t n) {
-  if (allocations_before_failure.load(std::memory_order_relaxed) >= 0 && allocations_before_failure.fetch_sub(1) == 0) {
-    // Each failure but the last winds the countdown back to fail the next.
-    if (failures_left.fetch_sub(1) > 1) allocations_before_failure = 0;
-    failed = true;
-    throw std::bad_alloc();
-  }
+  if (this_one_fails()) throw std::bad_alloc();
   if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
   throw std::bad_alloc();
 }
 void operator delete(void* p) noexcept { std::free(p); }
 void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+
+// calloc and anonymous mmap too, which the planner's zeroed arrays come
+// from (detail::ZeroedArray), so that the same countdown reaches them. Not
+// under the sanitizers, whose own allocator a replaced calloc would bypass
+// (memory from glibc's then freed by theirs).
+#if defined(__SANITIZE_ADDRESS__)
+#define AUTODRONE_TEST_SANITIZED 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define AUTODRONE_TEST_SANITIZED 1
+#endif
+#endif
+#if !defined(AUTODRONE_TEST_SANITIZED) && defined(__GLIBC__)
+extern "C" void* __libc_calloc(std::size_t n, std::size_t size);
+// Only blocks of 128 bytes or more: glibc's own small callocs include the
+// entry that registers a thread_local's destructor, whose failure glibc
+// makes fatal ("failed to register TLS destructor"), which no program can
+// catch. The planner's zeroed arrays are a byte or more a lattice point: a
+// 10 x 10 map's are 121 bytes and more.
+extern "C" void* calloc(std::size_t n, std::size_t size) noexcept {
+  if (n * size >= 128 && this_one_fails()) return nullptr;
+  return __libc_calloc(n, size);
+}
+extern "C" void* mmap(void* addr, std::size_t length, int prot, int flags, int fd, off_t offset) noexcept {
+  if ((flags & MAP_ANONYMOUS) && this_one_fails()) return MAP_FAILED;
+  return reinterpret_cast<void*>(syscall(SYS_mmap, addr, length, prot, flags, fd, offset));
+}
+namespace test_support {
+bool counts_calloc_and_mmap() { return true; }
+}  // namespace test_support
+#else
+namespace test_support {
+bool counts_calloc_and_mmap() { return false; }
+}  // namespace test_support
+#endif

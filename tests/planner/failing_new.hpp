@@ -1,7 +1,7 @@
 #pragma once
-// An operator new that can be told to fail: this test program replaces the
-// global one (failing_new.cpp) so that tests reach the code paths a
-// std::bad_alloc takes. Off unless a test turns it on.
+// An operator new (and calloc, and anonymous mmap) that can be told to fail:
+// this test program replaces the global ones (failing_new.cpp) so that tests
+// reach the code paths a std::bad_alloc takes. Off unless a test turns it on.
 
 namespace test_support {
 
@@ -14,5 +14,9 @@ void fail_allocations_after(long n, long count);
 
 /// Whether an allocation has failed since the countdown was last set.
 bool allocation_failed();
+
+/// Whether calloc and anonymous mmap count (and fail) too: they do unless
+/// the program is built with a sanitizer, whose allocator they would bypass.
+bool counts_calloc_and_mmap();
 
 }  // namespace test_support

@@ -8,6 +8,7 @@
 
 #include <cmath>
 #include <random>
+#include <thread>
 
 namespace ap = autodrone::planner;
 
@@ -224,6 +225,47 @@ TEST(PlannerErrors, EndpointsOutsideOrInsideObstaclesHaveReasons) {
     }
   }
   for (int k : {0, ap::PlannerDef::kMaxLandmarks}) EXPECT_NO_THROW(ap::Planner(grid, {ap::Method::fast, true, 0.0, k}));
+}
+
+// A thread's first query gets its search scratch then (for a small map, its
+// entries mapped in by mmap; else from calloc): when that memory is not
+// there, the query answers out_of_memory, and the thread's next query makes
+// the scratch and answers as a fresh planner does. Each try on a thread of
+// its own, whose scratch is still empty.
+TEST(PlannerErrors, AThreadsFirstQueryWithoutMemoryForItsScratchAnswersSo) {
+  if (!test_support::counts_calloc_and_mmap()) GTEST_SKIP() << "calloc and mmap are the sanitizer's here";
+  std::mt19937_64 rng(32);
+  for (const int side : {40, 200}) {  // entries mapped in (40 x 40), and from calloc (200 x 200: more than 256 KB of them)
+    const ap::Grid grid = random_grid(rng, side, side, 0.2);
+    ap::Vec2 a, b;
+    ap::PlanResult want;
+    do {  // two points a path joins
+      a = random_point(rng, side, side), b = random_point(rng, side, side);
+      want = ap::Planner(grid).plan(a, b);
+    } while (!want.found() || want.waypoints.size() < 3);
+    int failed = 0;
+    for (long k = 0;; ++k) {
+      ap::PlanResult first, second;
+      bool hit = false;
+      std::thread([&] {
+        ap::Planner p(grid);
+        test_support::fail_allocation_after(k);
+        first = p.plan(a, b);
+        hit = test_support::allocation_failed();
+        test_support::fail_allocation_after(-1);
+        second = p.plan(a, b);
+      }).join();
+      const std::string what = std::to_string(side) + " x " + std::to_string(side) + ", failing at allocation " + std::to_string(k);
+      ASSERT_EQ(second.length, want.length) << what;
+      if (!hit) {
+        ASSERT_EQ(first.length, want.length) << what;
+        break;
+      }
+      ++failed;
+      ASSERT_EQ(first.status, ap::Status::out_of_memory) << what;
+    }
+    EXPECT_GE(failed, 1) << side;
+  }
 }
 
 // A query that runs out of memory anywhere answers out_of_memory and does

@@ -136,6 +136,7 @@ int main(int argc, char** argv) {
     const int rc = app.exit(e);
     return rc == 0 ? 0 : 2;
   }
+  std::string doing = "reading " + map_path;  // for a message if memory runs out
   try {
     if (scen_path.empty() && (from_s.empty() || to_s.empty())) throw UsageError("give --from and --to, or --scen");
     ap::Grid grid = load_map(map_path, cell);
@@ -143,8 +144,11 @@ int main(int argc, char** argv) {
     def.method = method_s == "paper" ? ap::Method::paper : ap::Method::fast;
     def.allow_squeeze = !no_squeeze;
     def.clearance_m = clearance;
+    doing = "building the planner for " + map_path + " (" + std::to_string(grid.width()) + " x " + std::to_string(grid.height()) + " cells)";
     ap::Planner planner(std::move(grid), def);  // the planner keeps the map: planner.grid()
+    doing = "warming the planner up";
     const double warm_up_us = warm ? planner.warm_up(threads) : -1;
+    doing = "answering";
     if (!scen_path.empty()) return run_scen(planner, scen_path, json_out, warm_up_us);
     const ap::Vec2 from = parse_point(from_s, "--from"), to = parse_point(to_s, "--to");
     const ap::PlanResult r = planner.plan(from, to);
@@ -187,6 +191,9 @@ int main(int argc, char** argv) {
     return 2;
   } catch (const ap::MapError& e) {
     std::cerr << "autodrone-plan: " << e.what() << "\n";
+    return 2;
+  } catch (const std::bad_alloc&) {
+    std::cerr << "autodrone-plan: out of memory while " << doing << "\n";
     return 2;
   }
 }

@@ -183,6 +183,9 @@ int run_user_map(const std::string& map_path, const std::string& scen_path, cons
   } catch (const ap::MapError& e) {
     std::fprintf(stderr, "autodrone-bench-planner: %s\n", e.what());
     return 2;
+  } catch (const std::bad_alloc&) {
+    std::fprintf(stderr, "autodrone-bench-planner: %s: out of memory\n", map_path.c_str());
+    return 2;
   }
 }
 

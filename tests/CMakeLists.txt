@@ -229,7 +229,7 @@ add_test(NAME cli.journal_kill COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/jour
 set_tests_properties(cli.journal_kill PROPERTIES LABELS small TIMEOUT 120)
 # Under an address-space limit, which the sanitizers' shadow memory cannot live in.
 if(NOT AUTODRONE_SANITIZE AND NOT AUTODRONE_FUZZ)
-  add_test(NAME cli.server_out_of_memory COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/out_of_memory_test.sh $<TARGET_FILE:autodrone-server>
-           ${CMAKE_CURRENT_BINARY_DIR}/out-of-memory)
-  set_tests_properties(cli.server_out_of_memory PROPERTIES LABELS small TIMEOUT 120)
+  add_test(NAME cli.out_of_memory COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/out_of_memory_test.sh $<TARGET_FILE:autodrone-server>
+           $<TARGET_FILE:autodrone-plan> ${CMAKE_CURRENT_BINARY_DIR}/out-of-memory)
+  set_tests_properties(cli.out_of_memory PROPERTIES LABELS small TIMEOUT 120)
 endif()

@@ -4,12 +4,14 @@
 # 4 km x 4 km world cannot be built at 150 MB (a file of an earlier run left
 # as it was), and at 450 MB it is built but its first plan (the global
 # planner, made when the order comes at t = 5 s) cannot be; that run's
-# journal then resumes without the limit and delivers the order.
-#   out_of_memory_test.sh SERVER WORK
+# journal then resumes without the limit and delivers the order. The same
+# for autodrone-plan on a 3000 x 3000 map: 40 MB cannot read it, 400 MB can
+# answer a query on it but not warm the planner up.
+#   out_of_memory_test.sh SERVER PLAN WORK
 # (Not under the sanitizers: their shadow memory needs terabytes of address
 # space.)
 set -u
-SERVER=$1 WORK=$2
+SERVER=$1 PLAN=$2 WORK=$3
 rm -rf "$WORK" && mkdir -p "$WORK"
 fail() { echo "FAIL: $*" >&2; exit 1; }
 S=$WORK/big.yaml
@@ -52,4 +54,19 @@ grep -q -- "--resume $WORK/j.jsonl" "$WORK/step.out" || fail "450 MB: the messag
 cat "$WORK/resume.out"
 grep -q '"delivered": 1,' "$WORK/report.json" || fail "the resumed run did not deliver the order"
 grep -q '"type":"delivered"' "$WORK/events.jsonl" || fail "no delivery in the resumed run's event log"
+
+M=$WORK/lattice.map
+awk 'BEGIN { w = 3000; h = 3000; print "type octile"; print "height " h; print "width " w; print "map"
+             for (y = 0; y < h; y++) { r = ""; for (x = 0; x < w; x++) r = r (((x * 7 + y * 13) % 41 == 0) ? "@" : "."); print r } }' >"$M"
+plan() { limit=$1; shift; prlimit --as="$(mb "$limit")" "$PLAN" --map "$M" --from 1,1 --to 2900,2900 "$@" >"$WORK/plan.out" 2>&1; }
+plan 40
+rc=$?
+cat "$WORK/plan.out"
+[ $rc -eq 2 ] && grep -q "out of memory while reading $M" "$WORK/plan.out" || fail "autodrone-plan at 40 MB: exit code $rc"
+plan 400 || fail "autodrone-plan at 400 MB: $(cat "$WORK/plan.out")"
+grep -q "status: found" "$WORK/plan.out" || fail "autodrone-plan at 400 MB found no path"
+plan 400 --warm-up
+rc=$?
+cat "$WORK/plan.out"
+[ $rc -eq 2 ] && grep -q "out of memory while warming the planner up" "$WORK/plan.out" || fail "autodrone-plan --warm-up at 400 MB: exit code $rc"
 echo "PASS"

@@ -39,6 +39,18 @@ std::atomic<bool> g_signalled{false};
 extern "C" void on_signal(int) { g_signalled = true; }
 
 double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+// Whether `path` can be written, checked by opening it to append, leaving no
+// file behind that was not there: a run that stops before its end (out of
+// memory, DDS failing) must not leave an empty report or picture that reads
+// as one it wrote.
+bool can_write(const std::string& path) {
+  std::error_code ec;
+  const bool existed = std::filesystem::exists(path, ec);
+  const bool ok = static_cast<bool>(std::ofstream(path, std::ios::app));
+  if (ok && !existed) std::filesystem::remove(path, ec);
+  return ok;
+}
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -121,10 +133,10 @@ int main(int argc, char** argv) {
   sim::World& world = *built;
   std::ofstream events;
   if (!events_path.empty()) events.open(events_path);
-  for (const auto& [path, ok] : {std::pair{events_path, events.good()}, std::pair{report_path, !!std::ofstream(report_path, std::ios::app)}})
+  for (const auto& [path, ok] : {std::pair{events_path, events.good()}, std::pair{report_path, can_write(report_path)}})
     if (!path.empty() && !ok) { std::cerr << "autodrone-server: " << path << ": cannot write\n"; return 2; }
   for (const std::string& path : render_paths)
-    if (!std::ofstream(path, std::ios::app)) { std::cerr << "autodrone-server: " << path << ": cannot write\n"; return 2; }
+    if (!can_write(path)) { std::cerr << "autodrone-server: " << path << ": cannot write\n"; return 2; }
   std::optional<render::RunTracer> tracer;
   if (!render_paths.empty()) tracer.emplace(world);
   server::RunState run{0, fast ? 0 : speed, start_paused, false};

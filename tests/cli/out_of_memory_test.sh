@@ -42,12 +42,14 @@ cat "$WORK/build.out"
 grep -q "out of memory while" "$WORK/build.out" || fail "150 MB: no message of memory running out"
 [ "$(cat "$WORK/events.jsonl")" = "an earlier run's" ] || fail "150 MB: the earlier run's event log was touched"
 
-prlimit --as="$(mb 450)" "$SERVER" --scenario "$S" --no-dds --fast --until-done --quiet --journal "$WORK/j.jsonl" --events "$WORK/events.jsonl" >"$WORK/step.out" 2>&1
+prlimit --as="$(mb 450)" "$SERVER" --scenario "$S" --no-dds --fast --until-done --quiet --journal "$WORK/j.jsonl" --events "$WORK/events.jsonl" \
+  --report "$WORK/report.json" --render "$WORK/run.svg" >"$WORK/step.out" 2>&1
 rc=$?
 cat "$WORK/step.out"
 [ $rc -eq 2 ] || fail "450 MB: exit code $rc, not 2"
 grep -q "out of memory in the step after t = 5 s (step 250)" "$WORK/step.out" || fail "450 MB: not stopped in the step that plans the order"
 grep -q -- "--resume $WORK/j.jsonl" "$WORK/step.out" || fail "450 MB: the message does not name the journal to resume"
+for f in report.json run.svg; do [ ! -e "$WORK/$f" ] || fail "450 MB: the stopped run left a $f"; done
 
 "$SERVER" --resume "$WORK/j.jsonl" --no-dds --fast --until-done --quiet --events "$WORK/events.jsonl" --report "$WORK/report.json" >"$WORK/resume.out" 2>&1 ||
   fail "the resumed run: $(cat "$WORK/resume.out")"

@@ -270,10 +270,12 @@ int main(int argc, char** argv) {
     // Mid-step: the world is not whole, so no report is made of it. What
     // clients saw and the event log hold the steps before this one, and the
     // journal's last mark is at or before it: a resume loses nothing.
+    // (Written piece by piece: a message built as one string would need memory.)
     events.flush();
     std::cerr << "\nautodrone-server: out of memory in the step after t = " << world.time() << " s (step " << world.steps()
-              << "): the run stops here, no report written; the event log holds every step before it"
-              << (journal ? "; --resume " + journal->file().string() + " goes on from the journal's last mark" : std::string()) << "\n";
+              << "): the run stops here, no report written; the event log holds every step before it";
+    if (journal) std::cerr << "; --resume " << journal->file().native() << " goes on from the journal's last mark";
+    std::cerr << "\n";
     return 2;
   }
   if (tty) std::fprintf(stderr, "\n");

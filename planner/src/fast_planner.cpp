@@ -965,10 +965,11 @@ class FastPlanner final : public PlannerImpl {
     // limit on threads) leaves its share to the others, as the chunks come
     // from one counter: the result is the same. (The room is reserved first,
     // so that a helper already started is never lost to a reallocation.)
+    const unsigned helper_count = std::max(1u, threads) - 1;
     std::vector<std::thread> helpers;
     try {
-      helpers.reserve(std::max(1u, threads) - 1);
-      for (unsigned k = 1; k < std::max(1u, threads); ++k) helpers.emplace_back(work);
+      helpers.reserve(helper_count);
+      for (unsigned k = 0; k < helper_count; ++k) helpers.emplace_back(work);
     } catch (const std::system_error&) {
     } catch (const std::bad_alloc&) {
     }

@@ -12,7 +12,6 @@ namespace {
 std::atomic<long> allocations_before_failure{-1};
 std::atomic<long> failures_left{0};  // after the countdown: how many fail in a row
 std::atomic<bool> failed{false};
-}  // namespace
 
 // Counts one allocation; true if it is to fail.
 bool this_one_fails() {
@@ -24,6 +23,7 @@ bool this_one_fails() {
   }
   return false;
 }
+}  // namespace
 
 namespace test_support {
 void fail_allocation_after(long n) { fail_allocations_after(n, 1); }
@@ -58,6 +58,7 @@ void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 #endif
 #endif
 #if !defined(AUTODRONE_TEST_SANITIZED) && defined(__GLIBC__)
+#define AUTODRONE_TEST_COUNTS_CALLOC 1
 extern "C" void* __libc_calloc(std::size_t n, std::size_t size);
 // Only blocks of 128 bytes or more: glibc's own small callocs include the
 // entry that registers a thread_local's destructor, whose failure glibc
@@ -72,11 +73,11 @@ extern "C" void* mmap(void* addr, std::size_t length, int prot, int flags, int f
   if ((flags & MAP_ANONYMOUS) && this_one_fails()) return MAP_FAILED;
   return reinterpret_cast<void*>(syscall(SYS_mmap, addr, length, prot, flags, fd, offset));
 }
-namespace test_support {
-bool counts_calloc_and_mmap() { return true; }
-}  // namespace test_support
-#else
-namespace test_support {
-bool counts_calloc_and_mmap() { return false; }
-}  // namespace test_support
 #endif
+namespace test_support {
+#ifdef AUTODRONE_TEST_COUNTS_CALLOC
+bool counts_calloc_and_mmap() { return true; }
+#else
+bool counts_calloc_and_mmap() { return false; }
+#endif
+}  // namespace test_support
